@@ -5,7 +5,7 @@ use crate::output;
 use anyhow::Result;
 use comfy_table::{Cell, CellAlignment, ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
 use rayon::prelude::*;
-use tyreopt::{Fitment, Report};
+use tyreopt::{FitmentSpec, Report};
 
 /// Evaluate every tyre on every mission: missions compiled once each, tyres in parallel, output
 /// order fixed (mission order, then ascending total cost, ties by input order).
@@ -13,12 +13,16 @@ pub fn reports(a: &CompareArgs) -> Result<Vec<Report>> {
     let inp = output::inputs(&a.scenario, true)?;
     let mut all = Vec::new();
     for m in &inp.missions {
-        let c = tyreopt::compile(&inp.truck, m, &inp.tyres[0], &inp.options)?;
+        let c = inp.compile(m)?;
+        let rrc = inp.rrc()?;
         let mut rs: Vec<(usize, Report)> = inp
             .tyres
             .par_iter()
             .enumerate()
-            .map(|(i, t)| c.evaluate(&Fitment::same(t.clone())).map(|r| (i, r)))
+            .map(|(i, t)| {
+                let f = tyreopt::Fitment::new(&FitmentSpec::same(t.clone()), &rrc)?;
+                c.evaluate(&f).map(|r| (i, r))
+            })
             .collect::<tyreopt::Result<Vec<_>>>()?;
         rs.sort_by(|x, y| {
             y.1.feasible

@@ -3,7 +3,7 @@
 use crate::cli::EvaluateArgs;
 use crate::output;
 use anyhow::Result;
-use tyreopt::Fitment;
+use tyreopt::FitmentSpec;
 
 pub fn run(a: &EvaluateArgs) -> Result<()> {
     let inp = output::inputs(&a.scenario, false)?;
@@ -13,10 +13,10 @@ pub fn run(a: &EvaluateArgs) -> Result<()> {
         Some(p) => tyreopt::scenario::read_tyres(p)?.remove(0),
         None => tyre.clone(),
     };
-    let c = tyreopt::compile(&inp.truck, m, &rear, &inp.options)?;
-    let fit = Fitment { front: tyre, rear };
+    let fit = inp.fitment(&FitmentSpec { front: tyre, rear })?;
+    let c = inp.compile(m)?;
     let r = if let Some(path) = &a.trace {
-        let mut steps: Vec<tyreopt::drive::Step> = Vec::with_capacity(c.cycle.len());
+        let mut steps: Vec<tyreopt::drive::Step> = Vec::with_capacity(c.cycle().len());
         let r = c.evaluate_with(&fit, &mut steps)?;
         output::write_atomic(path, output::csv_text(&steps)?.as_bytes())?;
         r

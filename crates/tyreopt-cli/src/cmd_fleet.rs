@@ -29,7 +29,7 @@ pub struct FleetArgs {
 pub fn run(a: &FleetArgs) -> Result<()> {
     let tyres = match &a.catalogue {
         Some(p) => {
-            let text = String::from_utf8(tyreopt::scenario::read_bytes(p)?)
+            let text = String::from_utf8(tyreopt::formats::load::read_bytes(p)?)
                 .map_err(|_| tyreopt::Error::parse(p.display().to_string(), 1, "not UTF-8 text"))?;
             select::read_catalogue(&text, &p.display().to_string())?
         }
@@ -41,16 +41,12 @@ pub fn run(a: &FleetArgs) -> Result<()> {
     } else {
         inp.missions.clone()
     };
+    let missions = missions
+        .iter()
+        .map(|m| inp.mission(m))
+        .collect::<tyreopt::Result<Vec<_>>>()?;
     let weights = (!a.weights.is_empty()).then_some(a.weights.as_slice());
-    let reference = &tyreopt::scenario::default_tyres()?[0];
-    let r = fleet::run(
-        &inp.truck,
-        &missions,
-        weights,
-        &tyres,
-        reference,
-        &inp.options,
-    )?;
+    let r = fleet::run(&inp.truck()?, &missions, weights, &tyres, &inp.rrc()?)?;
     match a.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&r)?),
         Format::Csv => print!("{}", output::csv_text(&r.missions)?),

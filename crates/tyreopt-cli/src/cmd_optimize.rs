@@ -85,22 +85,19 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
         .missions
         .first()
         .ok_or_else(|| usage("no mission given"))?;
-    let ref_tyre = tyreopt::scenario::default_tyres()?
-        .into_iter()
-        .next()
-        .ok_or_else(|| usage("no default tyre"))?;
-    let c = tyreopt::compile(&inp.truck, m, &ref_tyre, &inp.options)?;
+    let base = inp.tyre(&base).map_err(|e| e.prefixed("tyre"))?;
+    let c = inp.compile(m)?;
     let mut st = OptimizeSettings::for_base(&base)?;
     st.starts = a.starts;
     st.seed = a.seed;
     st.max_evals_per_start = a.max_evals;
-    let cur = c.mission.economics.currency.clone();
+    let cur = c.mission().economics.currency.clone();
     if a.pareto {
         return pareto(a, &c, &base, &st, &cur);
     }
     let o = optimize::optimize(&c, &base, &st)?;
     // The best feasible tyre of the shipped catalogue on the same compiled mission.
-    let ranked = select::rank(&c, &select::default_catalogue()?, false)?;
+    let ranked = select::rank(&c, &inp.rrc()?, &select::default_catalogue()?, false)?;
     let best = ranked
         .iter()
         .find(|r| r.feasible())

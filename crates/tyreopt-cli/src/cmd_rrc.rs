@@ -153,14 +153,14 @@ fn check(a: &crate::cli::ScenarioArgs) -> Result<()> {
     ]);
     let mut any_outside = false;
     for m in &inp.missions {
-        let c = tyreopt::compile(&inp.truck, m, &inp.tyres[0], &inp.options)?;
-        let v: Vec<f64> = c.cycle.v_mean_mps.iter().map(|v| v * 3.6).collect();
+        let c = inp.compile(m)?;
+        let v: Vec<f64> = c.cycle().v_mean_mps.iter().map(|v| v * 3.6).collect();
         let vmax = v.iter().cloned().fold(0.0, f64::max);
         for t in &inp.tyres {
-            let g = t.geometry("tyre")?;
+            let g = t.geometry().map_err(|e| e.prefixed("tyre"))?;
             for (axle, load, n) in [
-                ("front", c.loads.front_n, inp.truck.tyres_front),
-                ("rear", c.loads.rear_n, inp.truck.tyres_rear),
+                ("front", c.loads().front_n, inp.truck.tyres_front),
+                ("rear", c.loads().rear_n, inp.truck.tyres_rear),
             ] {
                 let q = |speed_kmh: f64| RrcInputs {
                     load_per_tyre_n: load / f64::from(n),

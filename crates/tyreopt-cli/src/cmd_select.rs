@@ -9,7 +9,7 @@ use comfy_table::{Cell, CellAlignment, ContentArrangement, Table, presets::UTF8_
 use serde::Serialize;
 use std::path::PathBuf;
 use tyreopt::study::select::{self, Ranked};
-use tyreopt::{Compiled, Tyre};
+use tyreopt::{Compiled, TyreSpec};
 
 #[derive(Args, Debug)]
 pub struct SelectArgs {
@@ -33,7 +33,7 @@ pub struct SelectArgs {
 
 /// The compiled mission and the catalogue the flags select. The speed trace is compiled with the
 /// thesis's Tyre 1 as the reference tyre, so every candidate drives the same trace.
-pub fn inputs(a: &SelectArgs) -> Result<(Compiled, Vec<Tyre>)> {
+pub fn inputs(a: &SelectArgs) -> Result<(Compiled, Vec<TyreSpec>, tyreopt::tyre::RrcSetup)> {
     if a.catalogue.is_some() && a.scenario.tyre.is_some() {
         return Err(usage(
             "give either --catalogue (CSV) or --tyre (TOML), not both",
@@ -59,8 +59,8 @@ pub fn inputs(a: &SelectArgs) -> Result<(Compiled, Vec<Tyre>)> {
         .missions
         .first()
         .ok_or_else(|| usage("no mission given"))?;
-    let c = tyreopt::compile(&inp.truck, m, &inp.tyres[0], &inp.options)?;
-    Ok((c, tyres))
+    let c = inp.compile(m)?;
+    Ok((c, tyres, inp.rrc()?))
 }
 
 /// One output row (JSON/CSV): the ranking, costs and the three constraint margins.
@@ -82,7 +82,7 @@ pub struct Row {
     pub note: Option<String>,
 }
 
-fn row(r: &Ranked, tyres: &[Tyre]) -> Row {
+fn row(r: &Ranked, tyres: &[TyreSpec]) -> Row {
     let rep = r.report.as_ref();
     let c = rep.map(|x| &x.constraints);
     Row {
@@ -104,8 +104,8 @@ fn row(r: &Ranked, tyres: &[Tyre]) -> Row {
 }
 
 pub fn run(a: &SelectArgs) -> Result<()> {
-    let (c, tyres) = inputs(a)?;
-    let ranked = select::rank(&c, &tyres, a.pairs)?;
+    let (c, tyres, rrc) = inputs(a)?;
+    let ranked = select::rank(&c, &rrc, &tyres, a.pairs)?;
     let shown = &ranked[..a.top.unwrap_or(ranked.len()).min(ranked.len())];
     match a.format {
         Format::Json => {
@@ -145,8 +145,8 @@ fn num(x: Option<f64>, d: usize) -> Cell {
         .set_alignment(CellAlignment::Right)
 }
 
-fn table(c: &Compiled, rs: &[Ranked], tyres: &[Tyre]) -> String {
-    let cur = &c.mission.economics.currency;
+fn table(c: &Compiled, rs: &[Ranked], tyres: &[TyreSpec]) -> String {
+    let cur = &c.mission().economics.currency;
     let mut t = Table::new();
     t.load_style(UTF8_FULL_CONDENSED)
         .set_content_arrangement(ContentArrangement::Dynamic)
@@ -183,7 +183,7 @@ fn table(c: &Compiled, rs: &[Ranked], tyres: &[Tyre]) -> String {
     }
     let mut out = format!(
         "{} — road {}, payload {:.0} kg {}\n{t}\n",
-        c.mission.name, c.cycle.name, c.mission.payload_kg, c.mission.load_type
+        c.mission().name, c.cycle().name, c.mission().payload_kg, c.mission().load_type
     );
     for r in rs.iter().filter(|r| r.report.is_none()) {
         out.push_str(&format!(

@@ -44,7 +44,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         .ok_or_else(|| usage("no tyre given"))?;
     let base = Scenario {
         truck: inp.truck,
-        fitment: tyreopt::Fitment::same(base_tyre),
+        fitment: tyreopt::FitmentSpec::same(base_tyre),
         mission: inp
             .missions
             .into_iter()

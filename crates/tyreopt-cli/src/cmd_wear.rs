@@ -4,8 +4,8 @@ use crate::cli::ScenarioArgs;
 use crate::output;
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use tyreopt::Fitment;
-use tyreopt::evaluate::Axle;
+use tyreopt::FitmentSpec;
+use tyreopt::model::Axle;
 
 #[derive(Subcommand, Debug)]
 pub enum WearCmd {
@@ -42,16 +42,16 @@ pub fn run(cmd: &WearCmd) -> Result<()> {
                 }
             };
             let tyre = inp.tyres[0].clone();
-            let c = tyreopt::compile(&inp.truck, &inp.missions[0], &tyre, &inp.options)?;
-            let (_, cal) =
-                c.calibrate_wear(&Fitment::same(tyre.clone()), axle, a.target_life_km)?;
+            let c = inp.compile(&inp.missions[0])?;
+            let fit = inp.fitment(&FitmentSpec::same(tyre.clone()))?;
+            let (_, cal) = c.calibrate_wear(&fit, axle, a.target_life_km)?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&cal)?);
             } else {
                 println!(
                     "{} on {} ({:?} axle): life {:.0} km with K = {} nm/J; K = {} nm/J gives {:.0} km (target {:.0} km)",
                     tyre.name,
-                    c.cycle.name,
+                    c.cycle().name,
                     cal.axle,
                     cal.life_before_km,
                     cal.k_before_nm_per_j,

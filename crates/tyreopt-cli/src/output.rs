@@ -3,8 +3,10 @@
 use crate::cli::ScenarioArgs;
 use anyhow::Result;
 use std::path::Path;
+use tyreopt::formats::load::Loader;
 use tyreopt::scenario::{self, Options};
-use tyreopt::{Mission, Truck, Tyre};
+use tyreopt::tyre::RrcSetup;
+use tyreopt::{Compiled, Fitment, FitmentSpec, Mission, MissionSpec, Truck, TruckSpec, Tyre, TyreSpec};
 
 /// A usage error found by the CLI itself (exit code 2).
 #[derive(Debug)]
@@ -21,12 +23,46 @@ pub fn usage(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg.into()))
 }
 
-/// The inputs the flags select: truck, tyres, missions, options.
+/// The inputs the flags select: truck, tyres, missions, options (as specs), and the loader that
+/// reads the files they name once.
 pub struct Inputs {
-    pub truck: Truck,
-    pub tyres: Vec<Tyre>,
-    pub missions: Vec<Mission>,
+    pub truck: TruckSpec,
+    pub tyres: Vec<TyreSpec>,
+    pub missions: Vec<MissionSpec>,
     pub options: Options,
+    pub loader: Loader,
+}
+
+impl Inputs {
+    /// The validated truck.
+    pub fn truck(&self) -> tyreopt::Result<Truck> {
+        self.loader.truck(&self.truck)
+    }
+
+    /// A validated mission.
+    pub fn mission(&self, m: &MissionSpec) -> tyreopt::Result<Mission> {
+        self.loader.mission(m)
+    }
+
+    /// The run's RRC setup (the surrogate fitted once).
+    pub fn rrc(&self) -> tyreopt::Result<RrcSetup> {
+        self.loader.rrc_setup(&self.options)
+    }
+
+    /// A validated tyre under the run's RRC setup.
+    pub fn tyre(&self, t: &TyreSpec) -> tyreopt::Result<Tyre> {
+        Tyre::new(t.clone(), &self.rrc()?)
+    }
+
+    /// A validated fitment under the run's RRC setup.
+    pub fn fitment(&self, f: &FitmentSpec) -> tyreopt::Result<Fitment> {
+        Fitment::new(f, &self.rrc()?)
+    }
+
+    /// Compile the truck on a mission.
+    pub fn compile(&self, m: &MissionSpec) -> tyreopt::Result<Compiled> {
+        tyreopt::compile(&self.truck()?, &self.mission(m)?)
+    }
 }
 
 /// Build inputs from flags; `all_missions`: default to both default roads (compare).
@@ -110,6 +146,7 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
         tyres,
         missions,
         options,
+        loader: Loader::new(),
     })
 }
 

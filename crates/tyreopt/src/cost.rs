@@ -150,7 +150,7 @@ impl AxleTyreCost {
 }
 
 /// The cost of operation per 100 km, by part.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct CostBreakdown {
     /// Fuel cost [currency/100 km] = fuel price · fc.
     pub fuel_per_100km: f64,
@@ -165,8 +165,12 @@ pub struct CostBreakdown {
     /// Total per tonne-km of payload [currency/(t·km)] = total / (payload_t · 100); `None` when
     /// the payload is 0.
     pub per_tonne_km: Option<f64>,
-    /// CO2 [kg/100 km] = fc · CO2 factor.
-    pub co2_kg_per_100km: f64,
+}
+
+/// Tank-to-wheel CO2 [kg/100 km] = fc [L/100 km] · the economics' CO2 factor [kg/L].
+#[inline]
+pub fn co2_kg_per_100km(economics: &Economics, fuel_l_per_100km: f64) -> f64 {
+    fuel_l_per_100km * economics.co2_kg_per_l
 }
 
 /// Fuel part of eq 32 [currency/100 km]: `fuel_price_per_l` [currency/L] · `fuel_l_per_100km`.
@@ -203,6 +207,21 @@ pub fn cost_breakdown(
     check_non_negative("fuel_l_per_100km", fuel_l_per_100km)?;
     check_non_negative("payload_t", payload_t)?;
     front.validate("front", economics.mode)?;
+    if economics.mode == CostMode::PerAxle {
+        rear.validate("rear", economics.mode)?;
+    }
+    Ok(breakdown(economics, fuel_l_per_100km, front, rear, payload_t))
+}
+
+/// [`cost_breakdown`] on inputs that are valid by construction (a validated mission's economics,
+/// validated tyres, non-negative wear): no checks.
+pub(crate) fn breakdown(
+    economics: &Economics,
+    fuel_l_per_100km: f64,
+    front: &AxleTyreCost,
+    rear: &AxleTyreCost,
+    payload_t: f64,
+) -> CostBreakdown {
     let (tyre_front, tyre_rear) = match economics.mode {
         CostMode::Thesis => {
             let per_tyre = tyre_cost_per_100km(
@@ -217,7 +236,6 @@ pub fn cost_breakdown(
             )
         }
         CostMode::PerAxle => {
-            rear.validate("rear", economics.mode)?;
             let usable = |a: &AxleTyreCost| a.new_tread_depth_mm - a.min_tread_depth_mm;
             (
                 tyre_cost_per_100km(
@@ -238,15 +256,14 @@ pub fn cost_breakdown(
     let fuel = fuel_cost_per_100km(economics.fuel_price_per_l, fuel_l_per_100km);
     let tyre = tyre_front + tyre_rear;
     let total = fuel + tyre;
-    Ok(CostBreakdown {
+    CostBreakdown {
         fuel_per_100km: fuel,
         tyre_per_100km: tyre,
         tyre_front_per_100km: tyre_front,
         tyre_rear_per_100km: tyre_rear,
         total_per_100km: total,
         per_tonne_km: (payload_t > 0.0).then(|| total / (payload_t * 100.0)),
-        co2_kg_per_100km: fuel_l_per_100km * economics.co2_kg_per_l,
-    })
+    }
 }
 
 use crate::error::at;
@@ -287,7 +304,7 @@ mod tests {
         assert!((c.tyre_rear_per_100km - 2.0).abs() < 1e-12);
         assert!((c.total_per_100km - 50.0).abs() < 1e-12);
         assert!((c.per_tonne_km.unwrap() - 0.025).abs() < 1e-15);
-        assert!((c.co2_kg_per_100km - 30.0 * 2.630_25).abs() < 1e-12);
+        assert!((co2_kg_per_100km(&e, 30.0) - 30.0 * 2.630_25).abs() < 1e-12);
         let empty = cost_breakdown(
             &e,
             30.0,

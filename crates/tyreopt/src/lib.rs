@@ -40,15 +40,15 @@ pub mod truck;
 pub mod tyre;
 pub mod units;
 
-pub use error::{Error, Result};
 pub mod drive;
-pub mod evaluate;
+pub mod model;
 pub mod report;
 pub mod scenario;
 
-pub use evaluate::evaluate;
-pub use mission::Mission;
+pub use error::{Error, Result};
+pub use mission::{Mission, MissionSpec};
+pub use model::{Compiled, PreparedFitment, compile};
 pub use report::Report;
-pub use scenario::{Compiled, Options, Scenario, compile};
-pub use truck::Truck;
-pub use tyre::{Fitment, Tyre};
+pub use scenario::{Inputs, Options, Scenario, evaluate};
+pub use truck::{Truck, TruckSpec};
+pub use tyre::{Fitment, FitmentSpec, Tyre, TyreSpec};

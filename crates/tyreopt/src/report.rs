@@ -3,6 +3,10 @@
 //! Keys are stable: `distance_km`, `duration_s`, `mean_speed_kmh`, `fuel.*`, `energy_kwh.*`,
 //! `rrc.*`, `wear.*`, `cost.*`, `co2.*`, `constraints.*`, `feasible`, `warnings`.
 
+use crate::constraints::{HandlingResult, RideResult, StartabilityResult};
+use crate::cost::{CostBreakdown, CostMode};
+use crate::truck::LoadType;
+use crate::tyre::RrcChoice;
 use serde::{Deserialize, Serialize};
 
 /// Fuel results.
@@ -61,8 +65,8 @@ impl EnergyKwh {
 /// Rolling-resistance summary.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RrcSummary {
-    /// Model used: `surrogate` or `declared` (front/rear may differ: `front/rear`).
-    pub model: String,
+    /// Model used on each axle; JSON: `surrogate` or `declared`, `front/rear` when they differ.
+    pub model: RrcModels,
     /// Distance-weighted mean front RRC [-].
     pub front_mean: f64,
     /// Distance-weighted mean rear RRC [-].
@@ -70,6 +74,60 @@ pub struct RrcSummary {
     /// Share of the RRC tables' speed points outside the surrogate's validity region (and its
     /// extended region), clamped under the `clamp` policy [-].
     pub outside_validity_fraction: f64,
+}
+
+/// The RRC model of each axle. Serialised as one word when both axles use the same model, else as
+/// `front/rear` (e.g. `surrogate/declared`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RrcModels {
+    /// Steer axle.
+    pub front: RrcChoice,
+    /// Drive axle.
+    pub rear: RrcChoice,
+}
+
+impl RrcModels {
+    fn word(c: RrcChoice) -> &'static str {
+        match c {
+            RrcChoice::Surrogate => "surrogate",
+            RrcChoice::Declared => "declared",
+        }
+    }
+}
+
+impl std::fmt::Display for RrcModels {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.front == self.rear {
+            f.write_str(Self::word(self.front))
+        } else {
+            write!(f, "{}/{}", Self::word(self.front), Self::word(self.rear))
+        }
+    }
+}
+
+impl Serialize for RrcModels {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for RrcModels {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        let one = |w: &str| -> std::result::Result<RrcChoice, D::Error> {
+            w.parse().map_err(serde::de::Error::custom)
+        };
+        Ok(match text.split_once('/') {
+            Some((f, r)) => RrcModels {
+                front: one(f)?,
+                rear: one(r)?,
+            },
+            None => {
+                let c = one(&text)?;
+                RrcModels { front: c, rear: c }
+            }
+        })
+    }
 }
 
 /// Tyre wear results.
@@ -89,27 +147,26 @@ pub struct Wear {
     pub rear_surface_temp_c: f64,
 }
 
-/// Costs [currency/100 km].
+/// Costs [currency/100 km]: the mission's prices and the [`CostBreakdown`] (read its fields
+/// through `Deref`, e.g. `cost.total_per_100km`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Cost {
     /// Currency code.
     pub currency: String,
     /// `thesis` (eq 32) or `per-axle`.
-    pub mode: String,
+    pub mode: CostMode,
     /// Fuel price [currency/L].
     pub fuel_price_per_l: f64,
-    /// Fuel cost [currency/100 km].
-    pub fuel_per_100km: f64,
-    /// Tyre-wear cost [currency/100 km].
-    pub tyre_per_100km: f64,
-    /// Front tyres' wear cost [currency/100 km].
-    pub tyre_front_per_100km: f64,
-    /// Rear tyres' wear cost [currency/100 km].
-    pub tyre_rear_per_100km: f64,
-    /// Total cost of operation [currency/100 km].
-    pub total_per_100km: f64,
-    /// Total cost per tonne-km of payload [currency/(t·km)]; `null` when empty.
-    pub per_tonne_km: Option<f64>,
+    /// Fuel, tyre and total cost; `per_tonne_km` is `null` when empty.
+    #[serde(flatten)]
+    pub breakdown: CostBreakdown,
+}
+
+impl std::ops::Deref for Cost {
+    type Target = CostBreakdown;
+    fn deref(&self) -> &CostBreakdown {
+        &self.breakdown
+    }
 }
 
 /// CO2 emissions.
@@ -119,70 +176,53 @@ pub struct Co2 {
     pub kg_per_100km: f64,
 }
 
-/// Startability constraint.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct StartabilityReport {
-    /// Steepest grade the loaded truck can start on [%].
-    pub max_grade_pct: f64,
-    /// The same in degrees.
-    pub max_grade_deg: f64,
-    /// `engine` or `friction`.
-    pub limited_by: String,
-    /// Required grade [%].
-    pub required_grade_pct: f64,
-    /// max − required [%].
-    pub margin_pct: f64,
-    /// Requirement met.
-    pub ok: bool,
-}
-
-/// Handling constraint.
+/// Handling constraint: the [`HandlingResult`] (through `Deref`) and the axles' stiffnesses.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct HandlingReport {
-    /// Thesis eq 31 form [rad/N].
-    pub k_us_rad_per_n: f64,
-    /// Classic understeer gradient [deg/g] (positive = understeer).
-    pub k_us_deg_per_g: f64,
-    /// Lower bound [deg/g].
-    pub min_deg_per_g: f64,
-    /// Upper bound [deg/g].
-    pub max_deg_per_g: f64,
+    /// Understeer gradient and band check.
+    #[serde(flatten)]
+    pub result: HandlingResult,
     /// Distance to the nearest bound [deg/g] (negative when outside).
     pub margin_deg_per_g: f64,
     /// Front axle cornering stiffness [N/rad].
     pub c_front_n_per_rad: f64,
     /// Rear axle cornering stiffness [N/rad].
     pub c_rear_n_per_rad: f64,
-    /// Within the band.
-    pub ok: bool,
 }
 
-/// Ride-comfort constraint.
+impl std::ops::Deref for HandlingReport {
+    type Target = HandlingResult;
+    fn deref(&self) -> &HandlingResult {
+        &self.result
+    }
+}
+
+/// Ride-comfort constraint: the [`RideResult`] (through `Deref`), the margin, road and speed.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RideReport {
-    /// ISO 2631-1 Wk-weighted r.m.s. seat acceleration [m/s²].
-    pub aw_rms_m_s2: f64,
-    /// ISO 2631-1 Annex C comfort reaction.
-    pub comfort_label: String,
-    /// Limit [m/s²].
-    pub limit_m_s2: f64,
+    /// Seat a_w, modes, label, limit and check.
+    #[serde(flatten)]
+    pub result: RideResult,
     /// limit − a_w [m/s²].
     pub margin_m_s2: f64,
     /// Road Φ0 used [m³].
     pub phi0_m3: f64,
-    /// Speed used [km/h].
+    /// Mean moving speed of the drive [km/h].
     pub speed_kmh: f64,
-    /// Undamped natural frequencies of the chain [Hz], ascending.
-    pub natural_frequencies_hz: Vec<f64>,
-    /// Below the limit.
-    pub ok: bool,
+}
+
+impl std::ops::Deref for RideReport {
+    type Target = RideResult;
+    fn deref(&self) -> &RideResult {
+        &self.result
+    }
 }
 
 /// The three constraints.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Constraints {
     /// Longitudinal.
-    pub startability: StartabilityReport,
+    pub startability: StartabilityResult,
     /// Lateral.
     pub handling: HandlingReport,
     /// Vertical.
@@ -207,7 +247,7 @@ pub struct Subject {
     /// Payload [kg].
     pub payload_kg: f64,
     /// `liquid` or `solid`.
-    pub load_type: String,
+    pub load_type: LoadType,
     /// Total mass [kg].
     pub mass_kg: f64,
     /// Static front axle load [kg].

@@ -65,7 +65,7 @@ pub struct HandlingParams {
 }
 
 /// Result of the handling check.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct HandlingResult {
     /// Thesis eq 31, `(C_r·b − C_f·a)/(C_f·C_r·L)` [rad/N] (= classic gradient / mass).
     pub k_us_rad_per_n: f64,

@@ -5,7 +5,6 @@
 //! mission, validates it once and returns a result struct with an `ok` flag against the
 //! mission's requirement. No dependence on the Truck/Tyre types.
 
-pub mod assemble;
 pub mod handling;
 pub mod ride;
 pub mod startability;

@@ -94,17 +94,18 @@ fn default_true() -> bool {
 }
 
 /// Which force bounds the traction at the maximum grade.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StartLimit {
     /// Engine torque through the first gear.
+    #[default]
     Engine,
     /// Tyre–road friction on the driven axle.
     Friction,
 }
 
 /// Result of the startability check.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StartabilityResult {
     /// Steepest grade the truck can start on [%] (tan α × 100); 0 if it cannot start on the flat.
     pub max_grade_pct: f64,

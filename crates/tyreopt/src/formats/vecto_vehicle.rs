@@ -36,9 +36,9 @@ use super::vecto::{
     read_vgbx_file, read_vtlm_file, read_vveh_file,
 };
 use crate::error::{Error, Result, check_non_negative, check_positive, check_range};
-use crate::mission::{Cycle, Mission};
-use crate::truck::{EngineSpec, Powertrain, ShiftSettings, Truck, TruckRide};
-use crate::tyre::{Fitment, Tyre, VECTO_ROLLING_FACTOR};
+use crate::mission::{Cycle, MissionSpec};
+use crate::truck::{EngineSpec, Powertrain, ShiftSettings, TruckRide, TruckSpec};
+use crate::tyre::{FitmentSpec, TyreSpec, VECTO_ROLLING_FACTOR};
 use crate::units::{G, kmh_to_mps, radps_to_rpm};
 
 // =============================================================================================
@@ -304,11 +304,11 @@ pub struct DrivelineEfficiencies {
 /// A VECTO vehicle as tyreopt sees it, with the parsed VECTO inputs kept for reference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VectoVehicle {
-    /// The truck (validated).
-    pub truck: Truck,
+    /// The truck (checked; load it with `formats::load::Loader::truck`).
+    pub truck: TruckSpec,
     /// The tyres: steer-axle tyre front, drive-axle tyre rear (also standing in for the
     /// trailer's tyres).
-    pub fitment: Fitment,
+    pub fitment: FitmentSpec,
     /// The parsed `.vveh`.
     pub vehicle: VehicleSpec,
     /// The parsed `.vgbx`.
@@ -545,7 +545,7 @@ fn must_exist(path: PathBuf, referenced_by: &Path, field: &str) -> Result<PathBu
 }
 
 /// Make a tyreopt tyre from a VECTO axle; errors name `file: Body.AxleConfig.Axles[i].KEY`.
-fn axle_tyre(vveh: &Path, i: usize, a: &super::vecto::AxleSpec, name: &str) -> Result<Tyre> {
+fn axle_tyre(vveh: &Path, i: usize, a: &super::vecto::AxleSpec, name: &str) -> Result<TyreSpec> {
     let field = |k: &str| format!("{}: Body.AxleConfig.Axles[{i}].{k}", vveh.display());
     if a.wheels.trim().is_empty() {
         return Err(Error::invalid(
@@ -553,7 +553,7 @@ fn axle_tyre(vveh: &Path, i: usize, a: &super::vecto::AxleSpec, name: &str) -> R
             "missing: a tyre size like `315/70 R22.5`",
         ));
     }
-    super::parse_tyre_size(&a.wheels).map_err(|e| match e {
+    crate::tyre::parse_tyre_size(&a.wheels).map_err(|e| match e {
         Error::Invalid { message, .. } => Error::invalid(field("Wheels"), message),
         e => e,
     })?;
@@ -564,13 +564,13 @@ fn axle_tyre(vveh: &Path, i: usize, a: &super::vecto::AxleSpec, name: &str) -> R
             format!("tyreopt accepts 0.001–0.020 (1–20 kg/t), got {}", a.rrc_iso),
         ));
     }
-    Ok(Tyre {
+    Ok(TyreSpec {
         name: format!("{name} {} (RRC {:.2} kg/t)", a.wheels.trim(), rrc_kg_per_t),
         size: Some(a.wheels.trim().to_string()),
         declared_rrc_kg_per_t: Some(rrc_kg_per_t),
         fz_iso_n: Some(a.fz_iso_n),
         wheel_inertia_kg_m2: (a.inertia_kg_m2 > 0.0).then_some(a.inertia_kg_m2),
-        ..Tyre::default()
+        ..TyreSpec::default()
     })
 }
 
@@ -634,7 +634,7 @@ pub fn load_vecto_vehicle(
     let tyres_front = if steer.twin_tyres { 4 } else { 2 };
     let drive_tyres = if drive.twin_tyres { 4 } else { 2 };
     let tyres_rear = drive_tyres + opts.trailer_tyres;
-    let rear_geom = rear.geometry("tyre.rear")?;
+    let rear_geom = rear.geometry().map_err(|e| e.prefixed("tyre.rear"))?;
     let r_dyn_m = match veh.rdyn_mm {
         Some(r) => r / 1000.0,
         None => {
@@ -643,11 +643,11 @@ pub fn load_vecto_vehicle(
     };
     let (front, rear) = match veh.rdyn_mm {
         Some(r) => (
-            Tyre {
+            TyreSpec {
                 rolling_radius_mm: Some(r),
                 ..front
             },
-            Tyre {
+            TyreSpec {
                 rolling_radius_mm: Some(r),
                 ..rear
             },
@@ -812,7 +812,7 @@ pub fn load_vecto_vehicle(
         .and_then(|s| s.to_str())
         .unwrap_or("VECTO vehicle")
         .to_string();
-    let truck = Truck {
+    let truck = TruckSpec {
         name: format!("{name} (VECTO)"),
         curb_mass_kg: curb,
         curb_cog_x_m: cog_x,
@@ -840,6 +840,12 @@ pub fn load_vecto_vehicle(
         },
         engine,
         ride: TruckRide::default(),
+        // the driver plans with the drive tyre's wheel, as VECTO does
+        wheel_rolling_radius_mm: Some(r_dyn_m * 1000.0),
+        wheel_inertia_kg_m2: Some(
+            rear.wheel_inertia_kg_m2
+                .unwrap_or(crate::tyre::DEFAULT_WHEEL_INERTIA_KG_M2),
+        ),
     };
     truck.validate().map_err(|e| match e {
         Error::Invalid { field, message } => {
@@ -849,7 +855,7 @@ pub fn load_vecto_vehicle(
     })?;
     Ok(VectoVehicle {
         truck,
-        fitment: Fitment { front, rear },
+        fitment: FitmentSpec { front, rear },
         declared_cd_a_m2: veh.cda_m2,
         vehicle: veh,
         gearbox: gbx,
@@ -862,10 +868,9 @@ pub fn load_vecto_vehicle(
 /// A mission for a VECTO run: `road` (e.g. `embedded:longhaul`) at `payload_kg` \[kg\] with
 /// every other setting at its default (air density 1.188 kg/m³ = VECTO's, the `Truck.vacc`
 /// driver limits, 10 m step).
-pub fn vecto_mission(name: &str, road: &str, payload_kg: f64) -> Result<Mission> {
+pub fn vecto_mission(name: &str, road: &str, payload_kg: f64) -> Result<MissionSpec> {
     check_range("payload_kg", payload_kg, 0.0, 1.0e5)?;
-    let text = format!("name = {name:?}\nroad = {road:?}\npayload_kg = {payload_kg:?}\n");
-    let m: Mission = crate::scenario::from_toml(&text, "vecto_mission")?;
+    let m = MissionSpec::new(name, road, payload_kg);
     m.validate()?;
     Ok(m)
 }

@@ -7,9 +7,10 @@ pub mod road;
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::truck::LoadType;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 pub use crate::cost::Economics;
-pub use driver::{Cycle, DriverSettings};
+pub use driver::{AccelLimits, Cycle, DriverSettings};
 pub use road::RoadProfile;
 
 /// Which speed(s) the ride-comfort constraint is evaluated at.
@@ -48,10 +49,11 @@ impl Default for Requirements {
     }
 }
 
-/// A mission: road, load, environment, economics, requirements and driver settings.
+/// A mission as written in its TOML file: road, load, environment, economics, requirements and
+/// driver settings. Checked once into a [`Mission`] by [`Mission::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Mission {
+pub struct MissionSpec {
     /// Name for reports.
     pub name: String,
     /// Road: `embedded:longhaul`, `embedded:regional`, `embedded:urban`, or a path to a `.vdri`
@@ -125,7 +127,30 @@ fn default_air() -> f64 {
     1.188
 }
 
-impl Mission {
+impl MissionSpec {
+    /// A mission on `road` (`embedded:NAME` or a path) at `payload_kg` [kg] with every other
+    /// key at its default (as a TOML file with only these three keys).
+    pub fn new(name: &str, road: &str, payload_kg: f64) -> Self {
+        MissionSpec {
+            name: name.to_string(),
+            road: road.to_string(),
+            payload_kg,
+            load_type: LoadType::default(),
+            constant_speed_kmh: None,
+            road_height_scale: one(),
+            roughness: default_roughness(),
+            lateral_accel_rms_m_s2: default_lateral(),
+            waviness: two(),
+            surface: Default::default(),
+            ride_speed: RideSpeed::default(),
+            ambient_temp_c: default_ambient(),
+            air_density_kg_m3: default_air(),
+            economics: Economics::default(),
+            requirements: Requirements::default(),
+            driver: DriverSettings::default(),
+        }
+    }
+
     /// Validate every field once (the road itself is validated when it is read).
     pub fn validate(&self) -> Result<()> {
         check_range("mission.payload_kg", self.payload_kg, 0.0, 1.0e5)?;
@@ -169,6 +194,99 @@ impl Mission {
             r.comfort_limit_m_s2,
         )?;
         self.driver.validate()?;
+        parse_roughness(&self.roughness)?;
         Ok(())
+    }
+}
+
+/// The road roughness of a mission's `roughness` key: Φ0 [m³] at Ω0 = 1 rad/m.
+fn parse_roughness(s: &str) -> Result<f64> {
+    let r: crate::constraints::RoadRoughness = s.parse().map_err(|e: Error| match e {
+        Error::Invalid { message, .. } => Error::invalid("mission.roughness", message),
+        e => e,
+    })?;
+    Ok(r.phi0_m3)
+}
+
+/// A validated mission: a [`MissionSpec`] checked once, with its road profile and the driver's
+/// acceleration limits loaded into memory and its roughness parsed. Read its inputs through
+/// `Deref` (`mission.payload_kg`).
+#[derive(Debug, Clone)]
+pub struct Mission {
+    spec: MissionSpec,
+    road: Arc<RoadProfile>,
+    limits: Arc<AccelLimits>,
+    phi0_m3: f64,
+}
+
+impl std::ops::Deref for Mission {
+    type Target = MissionSpec;
+    fn deref(&self) -> &MissionSpec {
+        &self.spec
+    }
+}
+
+impl PartialEq for Mission {
+    fn eq(&self, other: &Self) -> bool {
+        self.spec == other.spec && *self.road == *other.road
+    }
+}
+
+impl Serialize for Mission {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        self.spec.serialize(s)
+    }
+}
+
+impl Mission {
+    /// Check `spec` once and join it with its loaded road and acceleration limits (see
+    /// `formats::load`).
+    pub fn new(spec: MissionSpec, road: Arc<RoadProfile>, limits: Arc<AccelLimits>) -> Result<Self> {
+        spec.validate()?;
+        let phi0_m3 = parse_roughness(&spec.roughness)?;
+        Ok(Mission {
+            spec,
+            road,
+            limits,
+            phi0_m3,
+        })
+    }
+
+    /// The same road and limits with another spec (for sweeps over mission inputs). The spec's
+    /// `road` and `driver.acceleration_limits` must name the same files (otherwise load anew).
+    pub fn with_spec(&self, spec: MissionSpec) -> Result<Self> {
+        if spec.road != self.spec.road {
+            return Err(Error::invalid(
+                "mission.road",
+                "a different road must be loaded (formats::load), not swapped into a mission",
+            ));
+        }
+        if spec.driver.acceleration_limits != self.spec.driver.acceleration_limits {
+            return Err(Error::invalid(
+                "mission.driver.acceleration_limits",
+                "different limits must be loaded (formats::load), not swapped into a mission",
+            ));
+        }
+        Mission::new(spec, self.road.clone(), self.limits.clone())
+    }
+
+    /// The inputs as given.
+    pub fn spec(&self) -> &MissionSpec {
+        &self.spec
+    }
+
+    /// The road profile.
+    pub fn road(&self) -> &Arc<RoadProfile> {
+        &self.road
+    }
+
+    /// The driver's acceleration limits.
+    pub fn limits(&self) -> &Arc<AccelLimits> {
+        &self.limits
+    }
+
+    /// Road roughness Φ0 [m³] at Ω0 = 1 rad/m (from `roughness`).
+    pub fn phi0_m3(&self) -> f64 {
+        self.phi0_m3
     }
 }

@@ -6,8 +6,8 @@
 
 use crate::error::Result;
 use crate::report::Report;
-use crate::scenario::Compiled;
-use crate::tyre::Fitment;
+use crate::model::Compiled;
+use crate::tyre::{Fitment, FitmentSpec, RrcSetup};
 use rayon::prelude::*;
 
 /// Evaluate every fitment on `compiled`, in parallel; one result per fitment, in input order.
@@ -15,6 +15,19 @@ use rayon::prelude::*;
 /// `error` policy) gives its own `Err` without stopping the others.
 pub fn evaluate_each(compiled: &Compiled, fitments: &[Fitment]) -> Vec<Result<Report>> {
     fitments.par_iter().map(|f| compiled.evaluate(f)).collect()
+}
+
+/// Validate (under `rrc`) and evaluate every fitment spec on `compiled`, in parallel; one result
+/// per spec, in input order (a spec that fails validation gives its own `Err`).
+pub fn evaluate_specs(
+    compiled: &Compiled,
+    rrc: &RrcSetup,
+    specs: &[FitmentSpec],
+) -> Vec<Result<Report>> {
+    specs
+        .par_iter()
+        .map(|s| compiled.evaluate(&Fitment::new(s, rrc)?))
+        .collect()
 }
 
 /// Evaluate every fitment on `compiled`, in parallel, in input order; the first error (in input
@@ -32,21 +45,28 @@ mod tests {
     fn batch_equals_one_by_one() {
         let mut s = Scenario::default_scenario().unwrap();
         s.mission.driver.step_m = 200.0;
-        let c = crate::compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-        let fits: Vec<Fitment> = default_tyres()
+        let i = s.load().unwrap();
+        let c = crate::compile(&i.truck, &i.mission).unwrap();
+        let specs: Vec<FitmentSpec> = default_tyres()
             .unwrap()
             .into_iter()
-            .map(Fitment::same)
+            .map(FitmentSpec::same)
+            .collect();
+        let fits: Vec<Fitment> = specs
+            .iter()
+            .map(|f| Fitment::new(f, &i.rrc).unwrap())
             .collect();
         let batch = evaluate_all(&c, &fits).unwrap();
         for (f, r) in fits.iter().zip(&batch) {
             assert_eq!(&c.evaluate(f).unwrap(), r);
         }
         // A bad fitment errs alone; the others still evaluate.
-        let mut bad = fits.clone();
+        let mut bad = specs.clone();
         bad[1].front.pressure_kpa = f64::NAN;
-        let each = evaluate_each(&c, &bad);
+        let each = evaluate_specs(&c, &i.rrc, &bad);
         assert!(each[0].is_ok() && each[1].is_err() && each[2].is_ok());
-        assert!(evaluate_all(&c, &bad).is_err());
+        for (r, b) in evaluate_specs(&c, &i.rrc, &specs).iter().zip(&batch) {
+            assert_eq!(r.as_ref().unwrap(), b);
+        }
     }
 }

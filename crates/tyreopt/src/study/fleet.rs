@@ -8,10 +8,10 @@
 
 use super::select::{self, Ranked};
 use crate::error::{Error, Result};
-use crate::mission::Mission;
-use crate::scenario::{Options, compile};
+use crate::mission::{Mission, MissionSpec};
+use crate::model::compile;
 use crate::truck::Truck;
-use crate::tyre::Tyre;
+use crate::tyre::{RrcSetup, TyreSpec};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -57,14 +57,13 @@ pub struct FleetResult {
 
 /// Rank `tyres` on every mission and find the per-mission and whole-fleet best.
 /// `weights[i]` weighs mission `i` (e.g. its share of the fleet's kilometres); `None`: equal.
-/// `reference` sets the driver's wheel radius (every tyre drives the same trace per mission).
+/// Tyres are validated under `rrc`; every tyre drives the same trace per mission.
 pub fn run(
     truck: &Truck,
     missions: &[Mission],
     weights: Option<&[f64]>,
-    tyres: &[Tyre],
-    reference: &Tyre,
-    options: &Options,
+    tyres: &[TyreSpec],
+    rrc: &RrcSetup,
 ) -> Result<FleetResult> {
     if missions.is_empty() || tyres.is_empty() {
         return Err(Error::invalid(
@@ -88,8 +87,8 @@ pub fn run(
     let ranked: Vec<Vec<Ranked>> = missions
         .par_iter()
         .map(|m| {
-            let c = compile(truck, m, reference, options)?;
-            select::rank(&c, tyres, false)
+            let c = compile(truck, m)?;
+            select::rank(&c, rrc, tyres, false)
         })
         .collect::<Result<Vec<_>>>()?;
     // per tyre (catalogue index) and mission: total cost when feasible
@@ -158,7 +157,7 @@ pub fn run(
 
 /// A demonstration fleet from the embedded roads: LongHaul, RegionalDelivery and UrbanDelivery,
 /// each empty, half and fully loaded (liquid), on `base`'s economics and requirements.
-pub fn demo_missions(base: &Mission) -> Vec<Mission> {
+pub fn demo_missions(base: &MissionSpec) -> Vec<MissionSpec> {
     let mut v = Vec::new();
     for (road, name) in [
         ("embedded:longhaul", "LongHaul"),

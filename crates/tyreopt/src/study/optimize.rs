@@ -26,10 +26,10 @@
 
 use crate::error::{Error, Result};
 use crate::report::Report;
-use crate::scenario::Compiled;
+use crate::model::Compiled;
 use crate::surrogate::design::scrambled_halton;
 use crate::tyre::rrc_surrogate::{VALIDITY_LOWER, VALIDITY_UPPER};
-use crate::tyre::{Fitment, Tyre};
+use crate::tyre::{Fitment, Tyre, TyreSpec};
 use crate::units::psi_to_kpa;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -151,10 +151,12 @@ impl PriceModel {
     /// Least-squares fit on tyres (price against the volume proxy, with intercept). If the
     /// intercept comes out negative the fit is redone through the origin (fixed = 0). Errors:
     /// fewer than two tyres with distinct volumes, or a non-positive slope.
-    pub fn fit(tyres: &[Tyre]) -> Result<Self> {
+    pub fn fit(tyres: &[TyreSpec]) -> Result<Self> {
         let mut pts = Vec::with_capacity(tyres.len());
         for (i, t) in tyres.iter().enumerate() {
-            let g = t.geometry(&format!("catalogue[{i}]"))?;
+            let g = t
+                .geometry()
+                .map_err(|e| e.prefixed(&format!("catalogue[{i}]")))?;
             pts.push((
                 Self::volume_mm3(
                     g.width_mm,
@@ -239,7 +241,7 @@ pub struct OptimizeSettings {
 impl OptimizeSettings {
     /// Defaults for a base tyre: 16 starts, seed 2013, 150 evaluations per start, Table-1 bounds,
     /// the price model fitted on the shipped catalogue.
-    pub fn for_base(base: &Tyre) -> Result<Self> {
+    pub fn for_base(base: &TyreSpec) -> Result<Self> {
         Ok(OptimizeSettings {
             starts: 16,
             seed: 2013,
@@ -529,9 +531,10 @@ where
 
 /// The tyre for a design: the base tyre with the design's pressure, diameter, width and groove
 /// (= new tread) depth, its rim, the price from the model, named `optimum`.
+/// The spec is validated with the base tyre's RRC setup.
 pub fn design_tyre(base: &Tyre, d: &Design, price: &PriceModel) -> Result<Tyre> {
-    let g = base.geometry("tyre")?;
-    let mut t = base.clone();
+    let g = base.geometry();
+    let mut t = base.spec().clone();
     t.name = "optimum".into();
     t.size = None;
     t.pressure_kpa = d.pressure_kpa;
@@ -542,7 +545,7 @@ pub fn design_tyre(base: &Tyre, d: &Design, price: &PriceModel) -> Result<Tyre> 
     t.groove_depth_mm = Some(d.groove_mm);
     t.rolling_radius_mm = None;
     t.price = price.price(d.width_mm, d.diameter_mm, g.rim_diameter_in, d.groove_mm);
-    Ok(t)
+    base.with_spec(t).map_err(|e| e.prefixed("tyre"))
 }
 
 /// The optimum of [`optimize`].
@@ -551,7 +554,7 @@ pub struct Optimum {
     /// The design.
     pub design: Design,
     /// The design as a tyre (price from the price model).
-    pub tyre: Tyre,
+    pub tyre: TyreSpec,
     /// The re-evaluated report of the design on both axles.
     pub report: Report,
     /// Total cost [currency/100 km] (`report.cost.total_per_100km`).
@@ -630,7 +633,7 @@ fn finish(
         design: sol.design,
         total_per_100km: report.cost.total_per_100km,
         feasible: o.is_feasible(ride_max),
-        tyre,
+        tyre: tyre.spec().clone(),
         report,
         active_constraints: active,
         active_bounds: bounds,
@@ -644,8 +647,7 @@ fn finish(
 /// everything that is not a design variable. The result's `feasible` is that of the
 /// re-evaluated design.
 pub fn optimize(compiled: &Compiled, base: &Tyre, settings: &OptimizeSettings) -> Result<Optimum> {
-    base.geometry("tyre")?;
-    let eval = model_eval(compiled, base, &settings.price);
+        let eval = model_eval(compiled, base, &settings.price);
     let sol = solve(&eval, settings, Objective::Cost, None)?;
     finish(compiled, base, settings, &sol, None)
 }
@@ -676,8 +678,7 @@ pub fn pareto(
             format!("must be between 2 and 200, got {points}"),
         ));
     }
-    base.geometry("tyre")?;
-    let eval = model_eval(compiled, base, &settings.price);
+        let eval = model_eval(compiled, base, &settings.price);
     let cheap = solve(&eval, settings, Objective::Cost, None)?;
     let comfy = solve(&eval, settings, Objective::Ride, None)?;
     let (r_hi, r_lo) = (cheap.outcome.ride_m_s2, comfy.outcome.ride_m_s2);

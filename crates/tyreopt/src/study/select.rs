@@ -18,8 +18,8 @@
 
 use crate::error::{Error, Result};
 use crate::report::Report;
-use crate::scenario::Compiled;
-use crate::tyre::{Fitment, Tyre};
+use crate::model::Compiled;
+use crate::tyre::{FitmentSpec, RrcSetup, TyreSpec};
 use serde::{Deserialize, Serialize};
 
 /// The shipped illustrative catalogue (`data/catalogue.csv`): 55 C3 tyres on 17.5", 19.5" and
@@ -67,7 +67,7 @@ struct Row {
 
 /// Parse a catalogue CSV (format in the module docs) into tyres, validating each row's
 /// geometry and values. Errors are [`Error::Parse`] naming `source_name` and the line.
-pub fn read_catalogue(text: &str, source_name: &str) -> Result<Vec<Tyre>> {
+pub fn read_catalogue(text: &str, source_name: &str) -> Result<Vec<TyreSpec>> {
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
@@ -149,7 +149,7 @@ pub fn read_catalogue(text: &str, source_name: &str) -> Result<Vec<Tyre>> {
         if row.name.is_empty() {
             return Err(Error::parse(source_name, line, "column \"name\" is empty"));
         }
-        let t = Tyre {
+        let t = TyreSpec {
             name: row.name,
             size: row.size.filter(|s| !s.is_empty()),
             pressure_kpa: row.pressure_kpa,
@@ -165,14 +165,12 @@ pub fn read_catalogue(text: &str, source_name: &str) -> Result<Vec<Tyre>> {
             wheel_inertia_kg_m2: None,
             rolling_radius_mm: None,
             rrc_model: None,
-            ..Tyre::default()
+            ..TyreSpec::default()
         };
-        t.geometry("catalogue").map_err(|e| match e {
-            Error::Invalid { field, message } => Error::parse(
-                source_name,
-                line,
-                format!("{}: {message}", field.trim_start_matches("catalogue.")),
-            ),
+        t.geometry().map_err(|e| match e {
+            Error::Invalid { field, message } => {
+                Error::parse(source_name, line, format!("{field}: {message}"))
+            }
             other => Error::parse(source_name, line, other.to_string()),
         })?;
         tyres.push(t);
@@ -188,7 +186,7 @@ pub fn read_catalogue(text: &str, source_name: &str) -> Result<Vec<Tyre>> {
 }
 
 /// The shipped catalogue, parsed.
-pub fn default_catalogue() -> Result<Vec<Tyre>> {
+pub fn default_catalogue() -> Result<Vec<TyreSpec>> {
     read_catalogue(EMBEDDED_CATALOGUE_CSV, EMBEDDED_CATALOGUE_NAME)
 }
 
@@ -237,8 +235,14 @@ fn order(a: &Ranked, b: &Ranked) -> std::cmp::Ordering {
 /// Rank `tyres` for the compiled mission: each tyre on both axles, or every front × rear pair
 /// when `pairs` (n² fitments). Parallel (rayon); the order is deterministic (module docs).
 /// Errors only when `tyres` is empty; a tyre that cannot be evaluated is ranked last with
-/// its reason in [`Ranked::not_evaluable`].
-pub fn rank(compiled: &Compiled, tyres: &[Tyre], pairs: bool) -> Result<Vec<Ranked>> {
+/// its reason in [`Ranked::not_evaluable`], and so is one that fails validation under `rrc`
+/// (e.g. the declared model for a tyre without a label RRC).
+pub fn rank(
+    compiled: &Compiled,
+    rrc: &RrcSetup,
+    tyres: &[TyreSpec],
+    pairs: bool,
+) -> Result<Vec<Ranked>> {
     if tyres.is_empty() {
         return Err(Error::invalid("catalogue", "no tyres to rank"));
     }
@@ -249,17 +253,17 @@ pub fn rank(compiled: &Compiled, tyres: &[Tyre], pairs: bool) -> Result<Vec<Rank
     } else {
         (0..tyres.len()).map(|i| (i, i)).collect()
     };
-    let fits: Vec<Fitment> = idx
+    let specs: Vec<FitmentSpec> = idx
         .iter()
-        .map(|&(f, r)| Fitment {
+        .map(|&(f, r)| FitmentSpec {
             front: tyres[f].clone(),
             rear: tyres[r].clone(),
         })
         .collect();
-    let results = crate::study::batch::evaluate_each(compiled, &fits);
+    let results = crate::study::batch::evaluate_specs(compiled, rrc, &specs);
     let mut out: Vec<Ranked> = idx
         .iter()
-        .zip(fits.iter())
+        .zip(specs.iter())
         .zip(results)
         .map(|((&(f, r), fit), res)| {
             let (report, not_evaluable) = match res {

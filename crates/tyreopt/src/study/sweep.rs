@@ -18,9 +18,11 @@
 
 use crate::error::{Error, Result};
 use crate::report::Report;
-use crate::scenario::{Scenario, compile};
+use crate::formats::load::Loader;
+use crate::model::compile;
+use crate::scenario::Scenario;
 use crate::study::{RESPONSE_COLUMNS, Responses};
-use crate::tyre::{Fitment, Tyre};
+use crate::tyre::{Fitment, FitmentSpec, TyreSpec};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -171,8 +173,8 @@ impl SweepParam {
 
     /// The parameter's value for a given tyre (for the catalogue markers of thesis Figures 18
     /// and 20); errors for parameters that are not tyre properties.
-    pub fn tyre_value(&self, t: &Tyre) -> Result<f64> {
-        let g = || t.geometry("tyre");
+    pub fn tyre_value(&self, t: &TyreSpec) -> Result<f64> {
+        let g = || t.geometry().map_err(|e| e.prefixed("tyre"));
         match self {
             SweepParam::Pressure => Ok(t.pressure_kpa),
             SweepParam::Diameter => Ok(g()?.diameter_mm),
@@ -290,7 +292,7 @@ pub fn unit_of_key(key: &str) -> &'static str {
         .unwrap_or("as in the input file")
 }
 
-fn set_tyre(p: &SweepParam, t: &mut Tyre, v: f64) {
+fn set_tyre(p: &SweepParam, t: &mut TyreSpec, v: f64) {
     match p {
         SweepParam::Pressure => t.pressure_kpa = v,
         SweepParam::Diameter => t.diameter_mm = Some(v),
@@ -452,17 +454,16 @@ pub fn run_with_progress(
             Ok(s)
         })
         .collect::<Result<_>>()?;
+    // One loader for the sweep: every file is read once, the RRC surrogate fitted once and the
+    // truck-only tables built once per distinct truck.
+    let loader = Loader::new();
     let results: Vec<Result<Report>> = if param.is_tyre_property() {
-        let c = compile(
-            &base.truck,
-            &base.mission,
-            &base.fitment.rear,
-            &base.options,
-        )?;
+        let inputs = base.load_with(&loader)?;
+        let c = compile(&inputs.truck, &inputs.mission)?;
         scenarios
             .par_iter()
             .map(|s| {
-                let r = c.evaluate(&s.fitment);
+                let r = Fitment::new(&s.fitment, &inputs.rrc).and_then(|f| c.evaluate(&f));
                 done();
                 r
             })
@@ -471,7 +472,9 @@ pub fn run_with_progress(
         scenarios
             .par_iter()
             .map(|s| {
-                let r = crate::evaluate(s);
+                let r = s.load_with(&loader).and_then(|i| {
+                    compile(&i.truck, &i.mission)?.evaluate(&i.fitment)
+                });
                 done();
                 r
             })
@@ -487,7 +490,7 @@ pub fn run_with_progress(
 
 /// Evaluate each tyre (same tyre on both axles) on the base mission at its own value of the
 /// swept tyre property. Errors when `param` is not a tyre property.
-pub fn markers(base: &Scenario, param: &SweepParam, tyres: &[Tyre]) -> Result<Vec<Marker>> {
+pub fn markers(base: &Scenario, param: &SweepParam, tyres: &[TyreSpec]) -> Result<Vec<Marker>> {
     if !param.is_tyre_property() {
         return Err(Error::invalid(
             param.key(),
@@ -498,14 +501,12 @@ pub fn markers(base: &Scenario, param: &SweepParam, tyres: &[Tyre]) -> Result<Ve
         .iter()
         .map(|t| param.tyre_value(t))
         .collect::<Result<_>>()?;
-    let c = compile(
-        &base.truck,
-        &base.mission,
-        &base.fitment.rear,
-        &base.options,
-    )?;
-    let fits: Vec<Fitment> = tyres.iter().cloned().map(Fitment::same).collect();
-    let reports = crate::study::batch::evaluate_all(&c, &fits)?;
+    let inputs = base.load()?;
+    let c = compile(&inputs.truck, &inputs.mission)?;
+    let fits: Vec<FitmentSpec> = tyres.iter().cloned().map(FitmentSpec::same).collect();
+    let reports = crate::study::batch::evaluate_specs(&c, &inputs.rrc, &fits)
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
     Ok(tyres
         .iter()
         .zip(values)

@@ -13,10 +13,13 @@
 
 use crate::error::{Error, Result};
 use crate::report::Report;
-use crate::scenario::{Scenario, compile, default_missions, default_tyres};
+use crate::formats::load::Loader;
+use crate::mission::MissionSpec;
+use crate::model::{Compiled, compile};
+use crate::scenario::{Scenario, default_missions, default_tyres};
 use crate::study::sweep::{self, Marker, SweepParam, SweepPoint};
 use crate::truck::LoadType;
-use crate::tyre::{Fitment, Tyre};
+use crate::tyre::{Fitment, FitmentSpec, TyreSpec};
 use serde::{Deserialize, Serialize};
 
 /// How finely to rerun chapter 4.
@@ -253,7 +256,7 @@ impl Validation {
 
 fn base_scenario(
     settings: &ValidationSettings,
-) -> Result<(Scenario, Vec<Tyre>, Vec<crate::Mission>)> {
+) -> Result<(Scenario, Vec<TyreSpec>, Vec<MissionSpec>)> {
     let mut s = Scenario::default_scenario()?;
     let mut missions = default_missions()?;
     if let Some(step) = settings.step_m {
@@ -276,10 +279,11 @@ pub fn run(settings: &ValidationSettings) -> Result<Validation> {
     }
     let (base, tyres, missions) = base_scenario(settings)?;
     let full = base.mission.payload_kg;
-    let opts = &base.options;
-    let truck = &base.truck;
-    let ref_tyre = &base.fitment.rear;
+    let loader = Loader::new();
+    let inputs = base.load_with(&loader)?;
+    let truck = &inputs.truck;
     let n_tyres = truck.tyres_front + truck.tyres_rear;
+    let compile_m = |m: &MissionSpec| -> Result<Compiled> { compile(truck, &loader.mission(m)?) };
 
     // Table 2: roughness classes, full and empty.
     let mut table2 = Vec::new();
@@ -289,8 +293,8 @@ pub fn run(settings: &ValidationSettings) -> Result<Validation> {
             let mut m = base.mission.clone();
             m.roughness = road.into();
             m.payload_kg = payload;
-            let c = compile(truck, &m, ref_tyre, opts)?;
-            ride[k] = c.evaluate(&base.fitment)?.constraints.ride.aw_rms_m_s2;
+            let c = compile_m(&m)?;
+            ride[k] = c.evaluate(&inputs.fitment)?.constraints.ride.aw_rms_m_s2;
         }
         table2.push(RideRow {
             road: road.into(),
@@ -301,11 +305,14 @@ pub fn run(settings: &ValidationSettings) -> Result<Validation> {
     }
 
     // Table 3: wear, empty and full, three tyres.
-    let fits: Vec<Fitment> = tyres.iter().cloned().map(Fitment::same).collect();
+    let fits: Vec<Fitment> = tyres
+        .iter()
+        .map(|t| Fitment::new(&FitmentSpec::same(t.clone()), &inputs.rrc))
+        .collect::<Result<_>>()?;
     let mut empty_m = base.mission.clone();
     empty_m.payload_kg = 0.0;
-    let ce = compile(truck, &empty_m, ref_tyre, opts)?;
-    let cf = compile(truck, &base.mission, ref_tyre, opts)?;
+    let ce = compile_m(&empty_m)?;
+    let cf = compile_m(&base.mission)?;
     let re = crate::study::batch::evaluate_all(&ce, &fits)?;
     let rf = crate::study::batch::evaluate_all(&cf, &fits)?;
     let table3 = tyres
@@ -325,7 +332,7 @@ pub fn run(settings: &ValidationSettings) -> Result<Validation> {
     // Tables 4–5: the default missions (full liquid load).
     let mut tables45 = Vec::new();
     for m in &missions {
-        let c = compile(truck, m, ref_tyre, opts)?;
+        let c = compile_m(m)?;
         tables45.push(crate::study::batch::evaluate_all(&c, &fits)?);
     }
     let table5 = tables45.pop().unwrap_or_default();
@@ -363,7 +370,7 @@ pub fn run(settings: &ValidationSettings) -> Result<Validation> {
     let mut payload_series = Vec::new();
     for t in &tyres {
         let mut s = base.clone();
-        s.fitment = Fitment::same(t.clone());
+        s.fitment = FitmentSpec::same(t.clone());
         payload_series.push(Series {
             tyre: t.name.clone(),
             points: sweep::run(&s, &SweepParam::Payload, &range(&SweepParam::Payload)?)?,

@@ -3,6 +3,7 @@
 
 pub mod engine;
 pub mod gearbox;
+pub mod ride;
 
 use crate::error::{Result, check_non_negative, check_positive, check_range};
 use crate::units::G;
@@ -10,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 pub use engine::{Curve, Engine, EngineData};
 pub use gearbox::{ShiftSettings, ShiftStrategy};
+pub use ride::{CabSeat, RideModelKind, TruckRide};
 
 /// How the payload sits on the load platform (thesis 3.1.1, Figure 10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -94,11 +96,12 @@ impl Powertrain {
     }
 }
 
-/// A truck (thesis 3.1.1): a 4x2 rigid with driven rear axle. Positions `x` are measured from
-/// the front axle rearwards [m]; heights from the ground [m].
+/// A truck as written in its TOML file (thesis 3.1.1): a 4x2 rigid with driven rear axle.
+/// Positions `x` are measured from the front axle rearwards [m]; heights from the ground [m].
+/// Checked once into a [`Truck`] by [`Truck::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Truck {
+pub struct TruckSpec {
     /// Name for reports.
     pub name: String,
     /// Curb mass (truck with body, driver, fuel, no payload) [kg].
@@ -143,65 +146,22 @@ pub struct Truck {
     /// Vertical-dynamics parameters for the ride-comfort constraint.
     #[serde(default)]
     pub ride: TruckRide,
+    /// Rolling radius of the drive wheels the driver model plans with [mm] (its traction limit
+    /// and effective mass; every fitment then drives the same trace). Default: VECTO's dynamic
+    /// radius of a 315/70 R22.5, D·3.03/(2π) = 488.27 mm.
+    #[serde(default)]
+    pub wheel_rolling_radius_mm: Option<f64>,
+    /// Tyre + wheel inertia per wheel the driver model plans with [kg·m²]; default 14.9
+    /// (VECTO `Wheels.csv`, 315/70 R22.5).
+    #[serde(default)]
+    pub wheel_inertia_kg_m2: Option<f64>,
 }
 
-/// Which ride model the comfort constraint uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum RideModelKind {
-    /// The thesis's 4-DOF chain seat – cab – frame share – front axle.
-    #[default]
-    Quarter,
-    /// Half truck: body bounce and pitch on both axles, rear input delayed by wheelbase/speed.
-    Half,
-}
+/// The planning wheel's size when the truck names none: VECTO's 315/70 R22.5.
+pub const DEFAULT_WHEEL_SIZE: &str = "315/70 R22.5";
 
-/// The truck's vertical-dynamics parameters (defaults and sources in `constraints::ride`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TruckRide {
-    /// Quarter (thesis) or half truck.
-    pub model: RideModelKind,
-    /// Seat, driver and cab.
-    pub cab_seat: crate::constraints::CabSeatParams,
-    /// Front axle unsprung mass with wheels [kg].
-    pub front_axle_mass_kg: f64,
-    /// Front suspension stiffness, both sides [N/m].
-    pub front_suspension_k_n_per_m: f64,
-    /// Front suspension damping, both sides [N·s/m].
-    pub front_suspension_c_ns_per_m: f64,
-    /// Rear axle unsprung mass with wheels [kg].
-    pub rear_axle_mass_kg: f64,
-    /// Rear suspension stiffness, both sides [N/m].
-    pub rear_suspension_k_n_per_m: f64,
-    /// Rear suspension damping, both sides [N·s/m].
-    pub rear_suspension_c_ns_per_m: f64,
-    /// Cab centre of gravity behind the front axle [m] (negative: ahead; cab-over ≈ −0.3).
-    pub cab_x_from_front_m: f64,
-    /// Body pitch radius of gyration as a fraction of the wheelbase [-] (half truck).
-    pub body_pitch_radius_fraction: f64,
-}
-
-impl Default for TruckRide {
-    fn default() -> Self {
-        use crate::constraints::ride as r;
-        TruckRide {
-            model: RideModelKind::Quarter,
-            cab_seat: Default::default(),
-            front_axle_mass_kg: r::DEFAULT_FRONT_AXLE_MASS_KG,
-            front_suspension_k_n_per_m: r::DEFAULT_FRONT_SUSPENSION_K_N_PER_M,
-            front_suspension_c_ns_per_m: r::DEFAULT_FRONT_SUSPENSION_C_NS_PER_M,
-            rear_axle_mass_kg: r::DEFAULT_REAR_AXLE_MASS_KG,
-            rear_suspension_k_n_per_m: r::DEFAULT_REAR_SUSPENSION_K_N_PER_M,
-            rear_suspension_c_ns_per_m: r::DEFAULT_REAR_SUSPENSION_C_NS_PER_M,
-            cab_x_from_front_m: -0.3,
-            body_pitch_radius_fraction: 0.35,
-        }
-    }
-}
-
-impl Truck {
-    /// Validate every field once; the computing code trusts a validated truck.
+impl TruckSpec {
+    /// Validate every field once; the computing code trusts a validated [`Truck`].
     pub fn validate(&self) -> Result<()> {
         check_positive("truck.curb_mass_kg", self.curb_mass_kg)?;
         check_positive("truck.wheelbase_m", self.wheelbase_m)?;
@@ -295,7 +255,33 @@ impl Truck {
             ));
         }
         check_positive("truck.engine.idle_speed_rpm", self.engine.idle_speed_rpm)?;
+        if let Some(r) = self.wheel_rolling_radius_mm {
+            check_range("truck.wheel_rolling_radius_mm", r, 200.0, 750.0)?;
+        }
+        if let Some(j) = self.wheel_inertia_kg_m2 {
+            check_range("truck.wheel_inertia_kg_m2", j, 0.0, 200.0)?;
+        }
+        self.ride.validate()?;
         Ok(())
+    }
+
+    /// The driver model's wheel: (rolling radius [m], inertia per wheel [kg·m²]).
+    pub fn planning_wheel(&self) -> (f64, f64) {
+        let r = match self.wheel_rolling_radius_mm {
+            Some(r) => r / 1000.0,
+            None => {
+                // the fallback size is a constant that parses
+                let d = crate::tyre::parse_tyre_size(DEFAULT_WHEEL_SIZE)
+                    .map(|z| z.diameter_mm)
+                    .unwrap_or(1012.5);
+                crate::tyre::vecto_rolling_radius_m(d)
+            }
+        };
+        (
+            r,
+            self.wheel_inertia_kg_m2
+                .unwrap_or(crate::tyre::DEFAULT_WHEEL_INERTIA_KG_M2),
+        )
     }
 
     /// Rear toe [deg]: the given value or front toe / 4 (thesis).
@@ -348,4 +334,133 @@ pub struct AxleLoads {
     pub front_n: f64,
     /// Rear axle load [N].
     pub rear_n: f64,
+}
+
+/// A validated truck: a [`TruckSpec`] checked once, with its engine loaded into memory. Tables
+/// that depend only on the truck (the driveline, the tabulated fuel-optimal gear choice and the
+/// traction limit) are built on first use and shared by every compile, clone and thread.
+/// Read its inputs through `Deref` (`truck.wheelbase_m`).
+#[derive(Debug, Clone)]
+pub struct Truck {
+    spec: TruckSpec,
+    engine: std::sync::Arc<Engine>,
+    tables: std::sync::Arc<std::sync::OnceLock<std::sync::Arc<TruckTables>>>,
+}
+
+/// What depends only on the truck, built once per truck (see [`Truck::tables`]).
+#[derive(Debug)]
+pub struct TruckTables {
+    /// Gearbox and engine operating-point logic.
+    pub driveline: crate::drive::Driveline,
+    /// The tabulated fuel-optimal choice (fuel-optimal strategy only).
+    pub optimal: Option<crate::drive::OptimalTable>,
+    /// Maximum tractive force at the planning wheel [N] vs speed [m/s]: best gear at full load.
+    pub max_traction: Curve,
+}
+
+impl std::ops::Deref for Truck {
+    type Target = TruckSpec;
+    fn deref(&self) -> &TruckSpec {
+        &self.spec
+    }
+}
+
+impl PartialEq for Truck {
+    fn eq(&self, other: &Self) -> bool {
+        self.spec == other.spec && std::sync::Arc::ptr_eq(&self.engine, &other.engine)
+    }
+}
+
+impl Serialize for Truck {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        self.spec.serialize(s)
+    }
+}
+
+impl Truck {
+    /// Check `spec` once and join it with its loaded engine (see `formats::load`).
+    pub fn new(spec: TruckSpec, engine: std::sync::Arc<Engine>) -> Result<Self> {
+        spec.validate()?;
+        Ok(Truck {
+            spec,
+            engine,
+            tables: Default::default(),
+        })
+    }
+
+    /// The same engine and truck-only tables with another spec (for sweeps over truck inputs);
+    /// the tables are rebuilt only when the powertrain, auxiliaries or planning wheel change.
+    pub fn with_spec(&self, spec: TruckSpec) -> Result<Self> {
+        spec.validate()?;
+        let same_tables = spec.powertrain == self.spec.powertrain
+            && spec.aux_power_kw == self.spec.aux_power_kw
+            && spec.engine == self.spec.engine
+            && spec.planning_wheel() == self.spec.planning_wheel();
+        Ok(Truck {
+            spec,
+            engine: self.engine.clone(),
+            tables: if same_tables {
+                self.tables.clone()
+            } else {
+                Default::default()
+            },
+        })
+    }
+
+    /// The inputs as given.
+    pub fn spec(&self) -> &TruckSpec {
+        &self.spec
+    }
+
+    /// The engine.
+    pub fn engine(&self) -> &std::sync::Arc<Engine> {
+        &self.engine
+    }
+
+    /// The truck-only tables, built on first use (a few ms) and then shared.
+    pub fn tables(&self) -> Result<std::sync::Arc<TruckTables>> {
+        if let Some(t) = self.tables.get() {
+            return Ok(t.clone());
+        }
+        let driveline = crate::drive::Driveline::new(
+            (*self.engine).clone(),
+            &self.spec.powertrain,
+            self.spec.aux_power_kw * 1000.0,
+        );
+        let optimal = match self.spec.powertrain.shift.strategy {
+            ShiftStrategy::FuelOptimal => Some(crate::drive::OptimalTable::new(&driveline)),
+            ShiftStrategy::Thesis => None,
+        };
+        let max_traction = max_traction_curve(&self.spec, &self.engine, self.spec.planning_wheel().0)?;
+        let t = std::sync::Arc::new(TruckTables {
+            driveline,
+            optimal,
+            max_traction,
+        });
+        Ok(self.tables.get_or_init(|| t).clone())
+    }
+}
+
+/// Maximum tractive force at the wheels [N] vs speed [m/s] (0–40 m/s every 0.2 m/s): the best
+/// gear at full load, with the driveline's efficiency.
+pub fn max_traction_curve(truck: &TruckSpec, engine: &Engine, radius_m: f64) -> Result<Curve> {
+    let p = &truck.powertrain;
+    let mut v = Vec::with_capacity(201);
+    let mut f = Vec::with_capacity(201);
+    for k in 0..=200 {
+        let vk = k as f64 * 0.2;
+        let mut best = 0.0f64;
+        for g in 0..p.gear_ratios.len() {
+            let i = p.gear_ratios[g] * p.final_drive_ratio;
+            let n_shaft = crate::units::radps_to_rpm(vk / radius_m * i);
+            if n_shaft > engine.max_speed_rpm {
+                continue;
+            }
+            let n = n_shaft.max(engine.idle_speed_rpm);
+            best = best.max(engine.full_load_nm(n) * i * p.efficiency(g) / radius_m);
+        }
+        v.push(vk);
+        f.push(best);
+    }
+    Curve::new("max traction", v, f)
 }

@@ -2,25 +2,32 @@
 //! stiffness, surface temperature, wear).
 
 pub mod rrc;
+pub mod rrc_setup;
 pub mod rrc_surrogate;
+pub mod size;
 pub mod stiffness;
 pub mod temperature;
 pub mod wear;
 
 use crate::error::{Error, Result, check_non_negative, check_positive, check_range};
+use rrc_surrogate::{OutsidePolicy, RrcSurrogate};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 pub use rrc::{RrcChoice, SpeedTable};
+pub use rrc_setup::{RrcSetup, embedded_surrogate};
+pub use size::{TyreSize, nominal_diameter_mm, parse_tyre_size};
 
 /// Rolling-circumference factor F of VECTO's `Rims.csv` for 5° drop-centre rims (3.03): the
 /// dynamic radius is r_dyn = D·F/(2π) (VECTO-NOTES 2.4; 488.3 mm for 315/70 R22.5).
 pub const VECTO_ROLLING_FACTOR: f64 = 3.03;
 
-/// One tyre model (a catalogue row or a design point). Lengths in mm, pressure in kPa, price in
-/// the mission's currency.
+/// One tyre model as written in a TOML file or a catalogue row (a design point): the serde shape.
+/// Lengths in mm, pressure in kPa, price in the mission's currency. Checked once into a [`Tyre`]
+/// by [`Tyre::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Tyre {
+pub struct TyreSpec {
     /// Name for reports.
     pub name: String,
     /// Size designation like `315/70 R22.5`; fills the diameter, width and rim when those are absent.
@@ -86,11 +93,11 @@ fn default_min_depth() -> f64 {
     3.0
 }
 
-impl Default for Tyre {
+impl Default for TyreSpec {
     /// A 315/70 R22.5 at 800 kPa with 15.8 mm tread and no price; every model parameter at its
     /// documented default. Meant as a base for `..Tyre::default()`; validated like any tyre.
     fn default() -> Self {
-        Tyre {
+        TyreSpec {
             name: "tyre".into(),
             size: Some("315/70 R22.5".into()),
             pressure_kpa: 800.0,
@@ -116,6 +123,11 @@ impl Default for Tyre {
     }
 }
 
+/// Default ISO 28580 test load [N] when a tyre gives none (VECTO, 315/70 R22.5).
+pub const DEFAULT_FZ_ISO_N: f64 = 31_300.0;
+/// Default tyre + wheel inertia [kg·m²] (VECTO `Wheels.csv`, 315/70 R22.5).
+pub const DEFAULT_WHEEL_INERTIA_KG_M2: f64 = 14.9;
+
 /// A tyre's geometry after the size string and defaults are resolved (SI-friendly units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TyreGeometry {
@@ -133,111 +145,261 @@ pub struct TyreGeometry {
     pub inertia_kg_m2: f64,
 }
 
-impl Tyre {
-    /// Resolve size and defaults and validate; `field` prefixes error paths (e.g. `tyre[2]`).
-    pub fn geometry(&self, field: &str) -> Result<TyreGeometry> {
-        let from_size = match &self.size {
-            Some(s) => {
-                let z = crate::formats::parse_tyre_size(s).map_err(|e| match e {
-                    Error::Invalid { message, .. } => {
-                        Error::invalid(format!("{field}.size"), message)
-                    }
-                    e => e,
-                })?;
-                Some((z.width_mm, z.aspect_pct, z.rim_in))
-            }
-            None => None,
-        };
-        let width = self
-            .width_mm
-            .or(from_size.map(|s| s.0))
-            .ok_or_else(|| Error::invalid(format!("{field}.width_mm"), "give width_mm or size"))?;
-        let rim = self
-            .rim_diameter_in
-            .or(from_size.map(|s| s.2))
-            .ok_or_else(|| {
-                Error::invalid(
-                    format!("{field}.rim_diameter_in"),
-                    "give rim_diameter_in or size",
-                )
-            })?;
-        let diameter = match (self.diameter_mm, from_size) {
-            (Some(d), _) => d,
-            (None, Some((w, a, r))) => r * 25.4 + 2.0 * w * a / 100.0,
-            (None, None) => {
-                return Err(Error::invalid(
-                    format!("{field}.diameter_mm"),
-                    "give diameter_mm or size",
-                ));
-            }
-        };
-        check_range(&format!("{field}.diameter_mm"), diameter, 500.0, 1500.0)?;
-        check_range(&format!("{field}.width_mm"), width, 150.0, 700.0)?;
-        check_range(&format!("{field}.rim_diameter_in"), rim, 15.0, 25.0)?;
-        if rim * 25.4 >= diameter {
-            return Err(Error::invalid(
-                format!("{field}.rim_diameter_in"),
-                "the rim must be smaller than the outer diameter",
-            ));
+/// VECTO's dynamic rolling radius [m] of a tyre of outer diameter `diameter_mm` [mm]:
+/// D·F/(2π) with F = [`VECTO_ROLLING_FACTOR`].
+pub fn vecto_rolling_radius_m(diameter_mm: f64) -> f64 {
+    diameter_mm * VECTO_ROLLING_FACTOR / (2.0 * std::f64::consts::PI) / 1000.0
+}
+
+/// Where a validated tyre's rolling resistance comes from.
+#[derive(Debug, Clone)]
+pub enum TyreRrc {
+    /// The RBF surrogate of FEA results, shared by every tyre fitted from the same sample set.
+    Surrogate {
+        /// The fitted surrogate.
+        surrogate: Arc<RrcSurrogate>,
+        /// What to do outside its (extended) validity region.
+        policy: OutsidePolicy,
+    },
+    /// The declared label RRC with VECTO's load law.
+    Declared {
+        /// Label RRC at the ISO 28580 load [-] (kg/t / 1000).
+        rrc_iso: f64,
+        /// ISO 28580 test load [N].
+        fz_iso_n: f64,
+    },
+}
+
+impl TyreRrc {
+    /// Which model this is.
+    pub fn model(&self) -> RrcChoice {
+        match self {
+            TyreRrc::Surrogate { .. } => RrcChoice::Surrogate,
+            TyreRrc::Declared { .. } => RrcChoice::Declared,
         }
-        check_range(
-            &format!("{field}.pressure_kpa"),
-            self.pressure_kpa,
-            100.0,
-            1500.0,
-        )?;
-        check_range(
-            &format!("{field}.tread_depth_mm"),
-            self.tread_depth_mm,
-            0.5,
-            40.0,
-        )?;
-        check_non_negative(
-            &format!("{field}.min_tread_depth_mm"),
-            self.min_tread_depth_mm,
-        )?;
-        if self.min_tread_depth_mm >= self.tread_depth_mm {
-            return Err(Error::invalid(
-                format!("{field}.min_tread_depth_mm"),
-                format!(
-                    "must be below tread_depth_mm ({}), got {}",
-                    self.tread_depth_mm, self.min_tread_depth_mm
-                ),
-            ));
-        }
-        let groove = self.groove_depth_mm.unwrap_or(self.tread_depth_mm);
-        check_range(&format!("{field}.groove_depth_mm"), groove, 0.0, 40.0)?;
-        check_non_negative(&format!("{field}.price"), self.price)?;
-        if let Some(r) = self.declared_rrc_kg_per_t {
-            check_range(&format!("{field}.declared_rrc_kg_per_t"), r, 1.0, 20.0)?;
-        }
-        if let Some(f) = self.fz_iso_n {
-            check_positive(&format!("{field}.fz_iso_n"), f)?;
-        }
-        let inertia = self.wheel_inertia_kg_m2.unwrap_or(14.9);
-        check_non_negative(&format!("{field}.wheel_inertia_kg_m2"), inertia)?;
-        let rr_mm = self
-            .rolling_radius_mm
-            .unwrap_or(diameter * VECTO_ROLLING_FACTOR / (2.0 * std::f64::consts::PI));
-        check_range(
-            &format!("{field}.rolling_radius_mm"),
-            rr_mm,
-            0.4 * diameter,
-            0.5 * diameter,
-        )?;
-        Ok(TyreGeometry {
-            diameter_mm: diameter,
-            width_mm: width,
-            rim_diameter_in: rim,
-            rolling_radius_m: rr_mm / 1000.0,
-            groove_mm: groove,
-            inertia_kg_m2: inertia,
-        })
     }
 }
 
-/// The tyres on a truck: one model per axle position (the thesis uses one model everywhere).
+/// A validated tyre: a [`TyreSpec`] checked once, with its geometry resolved and its RRC model
+/// chosen. It cannot hold an invalid value; read its inputs through `Deref` (`tyre.pressure_kpa`)
+/// and its resolved values through [`Tyre::geometry`] and [`Tyre::rrc`].
+#[derive(Debug, Clone)]
+pub struct Tyre {
+    spec: TyreSpec,
+    geometry: TyreGeometry,
+    rrc: TyreRrc,
+}
+
+impl std::ops::Deref for Tyre {
+    type Target = TyreSpec;
+    fn deref(&self) -> &TyreSpec {
+        &self.spec
+    }
+}
+
+impl PartialEq for Tyre {
+    fn eq(&self, other: &Self) -> bool {
+        self.spec == other.spec && self.rrc.model() == other.rrc.model()
+    }
+}
+
+impl Serialize for Tyre {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        self.spec.serialize(s)
+    }
+}
+
+impl TryFrom<TyreSpec> for Tyre {
+    type Error = Error;
+    /// Validate with the default RRC setup (the shipped surrogate, `error` policy).
+    fn try_from(spec: TyreSpec) -> Result<Self> {
+        Tyre::new(spec, &RrcSetup::default())
+    }
+}
+
+impl Tyre {
+    /// Check `spec` once: resolve the size and defaults, check every range, and choose the RRC
+    /// model (the tyre's own `rrc_model`, else `rrc.model`). Error fields are relative to the
+    /// tyre (`pressure_kpa`, `size`); callers prefix them (`tyre.front.pressure_kpa`).
+    pub fn new(spec: TyreSpec, rrc: &RrcSetup) -> Result<Self> {
+        let geometry = resolve_geometry(&spec)?;
+        spec.wear.validate_at("wear")?;
+        spec.temperature.validate_at("temperature")?;
+        crate::error::at("cornering", spec.cornering.validate())?;
+        crate::error::at("friction", spec.friction.validate())?;
+        let model = spec.rrc_model.unwrap_or(rrc.model);
+        let rrc = match model {
+            RrcChoice::Surrogate => TyreRrc::Surrogate {
+                surrogate: rrc.surrogate()?,
+                policy: rrc.policy,
+            },
+            RrcChoice::Declared => TyreRrc::Declared {
+                rrc_iso: spec.declared_rrc_kg_per_t.ok_or_else(|| {
+                    Error::invalid(
+                        "declared_rrc_kg_per_t",
+                        "the declared RRC model needs the tyre's label RRC",
+                    )
+                })? / 1000.0,
+                fz_iso_n: spec.fz_iso_n.unwrap_or(DEFAULT_FZ_ISO_N),
+            },
+        };
+        Ok(Tyre {
+            spec,
+            geometry,
+            rrc,
+        })
+    }
+
+    /// The inputs as given.
+    pub fn spec(&self) -> &TyreSpec {
+        &self.spec
+    }
+
+    /// The RRC setup this tyre was validated with (its surrogate and policy, or declared).
+    pub fn rrc_setup(&self) -> RrcSetup {
+        match &self.rrc {
+            TyreRrc::Surrogate { surrogate, policy } => RrcSetup {
+                model: RrcChoice::Surrogate,
+                policy: *policy,
+                surrogate: Some(surrogate.clone()),
+            },
+            TyreRrc::Declared { .. } => RrcSetup {
+                model: RrcChoice::Declared,
+                ..RrcSetup::default()
+            },
+        }
+    }
+
+    /// Validate another spec with this tyre's RRC setup (for design points and sweeps).
+    pub fn with_spec(&self, spec: TyreSpec) -> Result<Tyre> {
+        Tyre::new(spec, &self.rrc_setup())
+    }
+
+    /// Resolved geometry.
+    pub fn geometry(&self) -> &TyreGeometry {
+        &self.geometry
+    }
+
+    /// The RRC model and its data.
+    pub fn rrc(&self) -> &TyreRrc {
+        &self.rrc
+    }
+}
+
+impl TyreSpec {
+    /// Resolve the size and defaults and check the geometry's ranges (error fields relative to
+    /// the tyre, e.g. `size`, `diameter_mm`).
+    pub fn geometry(&self) -> Result<TyreGeometry> {
+        resolve_geometry(self)
+    }
+}
+
+/// Resolve size and defaults and check every range of `t` (no allocation unless it fails).
+fn resolve_geometry(t: &TyreSpec) -> Result<TyreGeometry> {
+    let from_size = match &t.size {
+        Some(s) => {
+            let z = parse_tyre_size(s).map_err(|e| match e {
+                Error::Invalid { message, .. } => Error::invalid("size", message),
+                e => e,
+            })?;
+            Some((z.width_mm, z.aspect_pct, z.rim_in))
+        }
+        None => None,
+    };
+    let width = t
+        .width_mm
+        .or(from_size.map(|s| s.0))
+        .ok_or_else(|| Error::invalid("width_mm", "give width_mm or size"))?;
+    let rim = t
+        .rim_diameter_in
+        .or(from_size.map(|s| s.2))
+        .ok_or_else(|| Error::invalid("rim_diameter_in", "give rim_diameter_in or size"))?;
+    let diameter = match (t.diameter_mm, from_size) {
+        (Some(d), _) => d,
+        (None, Some((w, a, r))) => nominal_diameter_mm(w, a, r),
+        (None, None) => return Err(Error::invalid("diameter_mm", "give diameter_mm or size")),
+    };
+    check_range("diameter_mm", diameter, 500.0, 1500.0)?;
+    check_range("width_mm", width, 150.0, 700.0)?;
+    check_range("rim_diameter_in", rim, 15.0, 25.0)?;
+    if rim * 25.4 >= diameter {
+        return Err(Error::invalid(
+            "rim_diameter_in",
+            "the rim must be smaller than the outer diameter",
+        ));
+    }
+    check_range("pressure_kpa", t.pressure_kpa, 100.0, 1500.0)?;
+    check_range("tread_depth_mm", t.tread_depth_mm, 0.5, 40.0)?;
+    check_non_negative("min_tread_depth_mm", t.min_tread_depth_mm)?;
+    if t.min_tread_depth_mm >= t.tread_depth_mm {
+        return Err(Error::invalid(
+            "min_tread_depth_mm",
+            format!(
+                "must be below tread_depth_mm ({}), got {}",
+                t.tread_depth_mm, t.min_tread_depth_mm
+            ),
+        ));
+    }
+    let groove = t.groove_depth_mm.unwrap_or(t.tread_depth_mm);
+    check_range("groove_depth_mm", groove, 0.0, 40.0)?;
+    check_non_negative("price", t.price)?;
+    if let Some(r) = t.declared_rrc_kg_per_t {
+        check_range("declared_rrc_kg_per_t", r, 1.0, 20.0)?;
+    }
+    if let Some(f) = t.fz_iso_n {
+        check_positive("fz_iso_n", f)?;
+    }
+    let inertia = t.wheel_inertia_kg_m2.unwrap_or(DEFAULT_WHEEL_INERTIA_KG_M2);
+    check_non_negative("wheel_inertia_kg_m2", inertia)?;
+    let rr_mm = t
+        .rolling_radius_mm
+        .unwrap_or(diameter * VECTO_ROLLING_FACTOR / (2.0 * std::f64::consts::PI));
+    check_range("rolling_radius_mm", rr_mm, 0.4 * diameter, 0.5 * diameter)?;
+    Ok(TyreGeometry {
+        diameter_mm: diameter,
+        width_mm: width,
+        rim_diameter_in: rim,
+        rolling_radius_m: rr_mm / 1000.0,
+        groove_mm: groove,
+        inertia_kg_m2: inertia,
+    })
+}
+
+/// The tyres of a fitment as written: one [`TyreSpec`] per axle position.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitmentSpec {
+    /// Steer-axle tyre.
+    pub front: TyreSpec,
+    /// Drive-axle tyre.
+    pub rear: TyreSpec,
+}
+
+impl FitmentSpec {
+    /// The same tyre on both axles.
+    pub fn same(t: TyreSpec) -> Self {
+        FitmentSpec {
+            front: t.clone(),
+            rear: t,
+        }
+    }
+
+    /// A short name: the tyre's name, or `front + rear`.
+    pub fn name(&self) -> String {
+        fitment_name(&self.front.name, &self.rear.name)
+    }
+}
+
+fn fitment_name(front: &str, rear: &str) -> String {
+    if front == rear {
+        front.to_string()
+    } else {
+        format!("{front} + {rear}")
+    }
+}
+
+/// The tyres on a truck, validated: one [`Tyre`] per axle position (the thesis uses one model
+/// everywhere).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Fitment {
     /// Steer-axle tyre.
     pub front: Tyre,
@@ -246,7 +408,15 @@ pub struct Fitment {
 }
 
 impl Fitment {
-    /// The same tyre on both axles.
+    /// Validate both tyres of `spec`; errors name `tyre.front.*` / `tyre.rear.*`.
+    pub fn new(spec: &FitmentSpec, rrc: &RrcSetup) -> Result<Self> {
+        Ok(Fitment {
+            front: Tyre::new(spec.front.clone(), rrc).map_err(|e| e.prefixed("tyre.front"))?,
+            rear: Tyre::new(spec.rear.clone(), rrc).map_err(|e| e.prefixed("tyre.rear"))?,
+        })
+    }
+
+    /// The same validated tyre on both axles.
     pub fn same(t: Tyre) -> Self {
         Fitment {
             front: t.clone(),
@@ -256,11 +426,22 @@ impl Fitment {
 
     /// A short name: the tyre's name, or `front + rear`.
     pub fn name(&self) -> String {
-        if self.front.name == self.rear.name {
-            self.front.name.clone()
-        } else {
-            format!("{} + {}", self.front.name, self.rear.name)
+        fitment_name(&self.front.name, &self.rear.name)
+    }
+
+    /// The inputs as given.
+    pub fn spec(&self) -> FitmentSpec {
+        FitmentSpec {
+            front: self.front.spec.clone(),
+            rear: self.rear.spec.clone(),
         }
+    }
+}
+
+impl TryFrom<&FitmentSpec> for Fitment {
+    type Error = Error;
+    fn try_from(spec: &FitmentSpec) -> Result<Self> {
+        Fitment::new(spec, &RrcSetup::default())
     }
 }
 
@@ -270,17 +451,18 @@ mod tests {
 
     #[test]
     fn geometry_from_size_matches_vecto_radius() {
-        let t = Tyre {
+        let t = TyreSpec {
             name: "t".into(),
             price: 2876.0,
-            ..Tyre::default()
+            ..TyreSpec::default()
         };
-        let g = t.geometry("tyre").unwrap();
+        let g = *Tyre::try_from(t.clone()).unwrap().geometry();
         assert!((g.diameter_mm - 1012.5).abs() < 1e-9);
         // VECTO 40t generic vehicle: rdyn 488.2675 mm for 315/70 R22.5.
         assert!((g.rolling_radius_m * 1000.0 - 488.27).abs() < 0.05);
         let mut bad = t.clone();
         bad.pressure_kpa = -1.0;
-        assert!(bad.geometry("tyre").is_err());
+        let e = Tyre::try_from(bad).unwrap_err().to_string();
+        assert!(e.starts_with("pressure_kpa"), "{e}");
     }
 }

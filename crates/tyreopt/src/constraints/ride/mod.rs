@@ -240,20 +240,26 @@ impl RideSettings {
 
 /// ISO 2631-1 Annex C comfort reaction (labels of PHYSICS-NOTES §1.3; cut rule in the module
 /// docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default, Serialize, Deserialize)]
 pub enum ComfortLabel {
     /// a_w < 0.315 m/s².
+    #[default]
+    #[serde(rename = "not uncomfortable")]
     NotUncomfortable,
     /// 0.315 <= a_w < 0.5.
+    #[serde(rename = "a little uncomfortable")]
     ALittleUncomfortable,
     /// 0.5 <= a_w < 0.8.
+    #[serde(rename = "fairly uncomfortable")]
     FairlyUncomfortable,
     /// 0.8 <= a_w < 1.25.
+    #[serde(rename = "uncomfortable")]
     Uncomfortable,
     /// 1.25 <= a_w < 2.0.
+    #[serde(rename = "very uncomfortable")]
     VeryUncomfortable,
     /// a_w >= 2.0.
+    #[serde(rename = "extremely uncomfortable")]
     ExtremelyUncomfortable,
 }
 
@@ -282,7 +288,7 @@ pub struct SpeedBin {
 }
 
 /// Result of the ride check.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RideResult {
     /// Wk-weighted r.m.s. seat acceleration [m/s²].
     pub aw_rms_m_s2: f64,
@@ -290,7 +296,8 @@ pub struct RideResult {
     pub natural_frequencies_hz: Vec<f64>,
     /// Modal damping ratios [-] in the same order.
     pub modal_damping_ratios: Vec<f64>,
-    /// ISO 2631-1 Annex C label.
+    /// ISO 2631-1 Annex C label (JSON key `comfort_label`).
+    #[serde(rename = "comfort_label")]
     pub comfort: ComfortLabel,
     /// Limit applied [m/s²].
     pub limit_m_s2: f64,

@@ -1,0 +1,157 @@
+//! Fill the constraints' parameter structs from a prepared fitment and turn their results into
+//! the report's `constraints` section. Computed once per fitment, not per step; the
+//! stiffnesses come from the [`PreparedFitment`], never recomputed.
+
+use super::prepare::PreparedFitment;
+use crate::constraints::ride::{self, frame_share_mass_kg, half_truck_body};
+use crate::constraints::*;
+use crate::error::Result;
+use crate::mission::RideSpeed;
+use crate::report::{Constraints, HandlingReport, RideReport};
+use crate::truck::{CabSeat, RideModelKind};
+
+fn cab_seat_params(c: &CabSeat) -> CabSeatParams {
+    CabSeatParams {
+        seat_mass_kg: c.seat_mass_kg,
+        seat_k_n_per_m: c.seat_k_n_per_m,
+        seat_c_ns_per_m: c.seat_c_ns_per_m,
+        cab_mass_kg: c.cab_mass_kg,
+        cab_mount_k_n_per_m: c.cab_mount_k_n_per_m,
+        cab_mount_c_ns_per_m: c.cab_mount_c_ns_per_m,
+    }
+}
+
+/// The three constraints for one prepared fitment.
+pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
+    let c = p.compiled;
+    let fit = p.fitment;
+    let t = &c.truck;
+    let m = &c.mission;
+    let req = &m.requirements;
+    let loads = &c.loads;
+    let pt = &t.powertrain;
+    let rear_geom = fit.rear.geometry();
+
+    // Startability (eqs 29–30) with load transfer, tyre friction and low-speed RRC.
+    let st = startability(&StartabilityParams {
+        mass_kg: loads.mass_kg,
+        cog_x_from_front_m: loads.cog_x_m,
+        cog_height_m: loads.cog_height_m,
+        wheelbase_m: t.wheelbase_m,
+        engine_max_torque_nm: c.tables.driveline.engine.max_torque_nm,
+        first_gear_ratio: pt.gear_ratios[0],
+        final_drive_ratio: pt.final_drive_ratio,
+        driveline_efficiency: pt.efficiency(0),
+        wheel_radius_m: rear_geom.rolling_radius_m,
+        rrc_front: p.drive.front.rrc.at(0.0),
+        rrc_rear: p.drive.rear.rrc.at(0.0),
+        rear_tyre_count: t.tyres_rear,
+        rear_groove_mm: rear_geom.groove_mm,
+        surface: m.surface,
+        friction: fit.rear.friction,
+        load_transfer: true,
+        required_grade_pct: req.startability_grade_pct,
+    })?;
+
+    // Handling (eq 31) from the axles' cornering stiffness at their loads.
+    let cf = p.front.cornering_stiffness_n_per_rad;
+    let cr = p.rear.cornering_stiffness_n_per_rad;
+    let h = handling(&HandlingParams {
+        mass_kg: loads.mass_kg,
+        cog_x_from_front_m: loads.cog_x_m,
+        wheelbase_m: t.wheelbase_m,
+        front_axle_cornering_stiffness_n_per_rad: cf,
+        rear_axle_cornering_stiffness_n_per_rad: cr,
+        band: HandlingBand {
+            min_deg_per_g: req.handling_min_deg_per_g,
+            max_deg_per_g: req.handling_max_deg_per_g,
+        },
+    })?;
+
+    // Ride comfort: the tyres' vertical stiffness under the axle(s).
+    let r = &t.ride;
+    let cab_seat = cab_seat_params(&r.cab_seat);
+    let front = AxleRideParams {
+        axle_mass_kg: r.front_axle_mass_kg,
+        suspension_k_n_per_m: r.front_suspension_k_n_per_m,
+        suspension_c_ns_per_m: r.front_suspension_c_ns_per_m,
+        tyre_k_n_per_m: p.front.vertical_stiffness_n_per_m,
+        tyre_c_ns_per_m: ride::DEFAULT_TYRE_C_NS_PER_M,
+        tyre_count: t.tyres_front,
+    };
+    let rear = AxleRideParams {
+        axle_mass_kg: r.rear_axle_mass_kg,
+        suspension_k_n_per_m: r.rear_suspension_k_n_per_m,
+        suspension_c_ns_per_m: r.rear_suspension_c_ns_per_m,
+        tyre_k_n_per_m: p.rear.vertical_stiffness_n_per_m,
+        tyre_c_ns_per_m: ride::DEFAULT_TYRE_C_NS_PER_M,
+        tyre_count: t.tyres_rear,
+    };
+    let model = match r.model {
+        RideModelKind::Quarter => RideModel::Quarter(QuarterTruckParams {
+            cab_seat,
+            frame_share_mass_kg: frame_share_mass_kg(
+                loads.front_n,
+                r.front_axle_mass_kg,
+                cab_seat.cab_mass_kg,
+                cab_seat.seat_mass_kg,
+            )?,
+            front,
+        }),
+        RideModelKind::Half => {
+            let (body, x) = half_truck_body(
+                loads.front_n,
+                loads.rear_n,
+                t.wheelbase_m,
+                r.front_axle_mass_kg,
+                r.rear_axle_mass_kg,
+                &cab_seat,
+                r.cab_x_from_front_m,
+            )?;
+            let rg = r.body_pitch_radius_fraction * t.wheelbase_m;
+            RideModel::Half(HalfTruckParams {
+                cab_seat,
+                body_mass_kg: body,
+                body_cog_x_from_front_m: x,
+                body_pitch_inertia_kg_m2: body * rg * rg,
+                cab_x_from_front_m: r.cab_x_from_front_m,
+                wheelbase_m: t.wheelbase_m,
+                front,
+                rear,
+            })
+        }
+    };
+    let road = RoadRoughness {
+        phi0_m3: m.phi0_m3(),
+        waviness: m.waviness,
+    };
+    let settings = RideSettings {
+        limit_m_s2: req.comfort_limit_m_s2,
+        ..RideSettings::default()
+    };
+    let mean_v = c.mean_moving_speed_mps;
+    let rd = match m.ride_speed {
+        RideSpeed::Mean => ride_comfort(&model, &road, mean_v, &c.ride_grid, &settings)?,
+        RideSpeed::Histogram => {
+            ride_comfort_histogram(&model, &road, &c.speed_bins, &c.ride_grid, &settings)?
+        }
+    };
+
+    let margin_h = (h.k_us_deg_per_g - req.handling_min_deg_per_g)
+        .min(req.handling_max_deg_per_g - h.k_us_deg_per_g);
+    Ok(Constraints {
+        startability: st,
+        handling: HandlingReport {
+            result: h,
+            margin_deg_per_g: margin_h,
+            c_front_n_per_rad: cf,
+            c_rear_n_per_rad: cr,
+        },
+        ride: RideReport {
+            margin_m_s2: rd.limit_m_s2 - rd.aw_rms_m_s2,
+            result: rd,
+            phi0_m3: road.phi0_m3,
+            speed_kmh: mean_v * 3.6,
+        },
+    })
+}

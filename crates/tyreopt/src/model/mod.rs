@@ -1,0 +1,22 @@
+//! The evaluation path, one way through:
+//!
+//! ```text
+//! compile(&truck, &mission) ─> Compiled            once per (truck, mission): driver trace, loads
+//!   .prepare(&fitment) ──────> PreparedFitment     once per fitment: per axle RRC table,
+//!                                                  stiffnesses, wear model
+//!   .evaluate() ─────────────> Report              the drive loop, the constraints, the cost
+//! ```
+//!
+//! Inputs arrive validated ([`crate::Truck`], [`crate::Mission`], [`crate::Fitment`]) and in
+//! memory: nothing here reads a file or validates again. The drive loop and the constraints
+//! both read the [`PreparedFitment`]; neither recomputes anything in it.
+
+mod assemble;
+mod calibrate;
+mod compile;
+mod prepare;
+mod report;
+
+pub use calibrate::{Axle, WearCalibration};
+pub use compile::{Compiled, compile};
+pub use prepare::{PreparedAxle, PreparedFitment};

@@ -1,0 +1,183 @@
+//! Run a prepared fitment: the drive loop, the constraints, the cost, and the [`Report`] built
+//! from their result types.
+
+use super::prepare::PreparedFitment;
+use crate::drive::{DriveResult, EngineMode, Recorder, simulate};
+use crate::error::Result;
+use crate::report::*;
+use crate::tyre::{Fitment, Tyre};
+use crate::units::{G, j_to_kwh};
+
+impl PreparedFitment<'_> {
+    /// Evaluate: drive the compiled trace, check the constraints, cost it.
+    pub fn evaluate(&self) -> Result<Report> {
+        self.evaluate_with(&mut ())
+    }
+
+    /// Evaluate and record the per-step trace.
+    pub fn evaluate_with<R: Recorder>(&self, rec: &mut R) -> Result<Report> {
+        let c = self.compiled;
+        let table = match c.engine_mode {
+            EngineMode::Tabulated => c.tables.optimal.as_ref(),
+            EngineMode::Direct => None,
+        };
+        let d = simulate(
+            &c.cycle,
+            &c.vehicle,
+            &c.tables.driveline,
+            table,
+            &self.drive,
+            rec,
+        );
+        self.report(&d)
+    }
+
+    fn report(&self, d: &DriveResult) -> Result<Report> {
+        let c = self.compiled;
+        let fit = self.fitment;
+        let m = &c.mission;
+        let e = &m.economics;
+        let km = d.distance_m / 1000.0;
+        let litres = d.fuel_g / 1000.0 / e.fuel_density_kg_per_l;
+        let l100 = litres / km * 100.0;
+        let mut warnings = Vec::new();
+        if d.full_load_exceeded_steps > 0 && m.constant_speed_kmh.is_some() {
+            warnings.push(format!(
+                "constant speed: the demand exceeds the engine's full load on {} steps (up to {:.1} % of full load; climbs the truck could not take at this speed); fuel there is read at the map's edge",
+                d.full_load_exceeded_steps,
+                d.max_torque_fraction * 100.0
+            ));
+        } else if d.full_load_exceeded_steps > 0 {
+            warnings.push(format!(
+                "engine torque above full load on {} steps (up to {:.1} % of full load): raise mission.driver.traction_margin_pct",
+                d.full_load_exceeded_steps,
+                d.max_torque_fraction * 100.0
+            ));
+        }
+        let outside = 0.5 * (self.front.outside_fraction + self.rear.outside_fraction);
+        if outside > 0.0 {
+            warnings.push(format!(
+                "rrc surrogate clamped outside its validity region on {:.1} % of the table points",
+                outside * 100.0
+            ));
+        }
+        let constraints = super::assemble::constraints(self)?;
+        let wear_f = d.wear_front_mm / d.distance_m * 1e5;
+        let wear_r = d.wear_rear_mm / d.distance_m * 1e5;
+        let cb = crate::cost::breakdown(
+            e,
+            l100,
+            &axle_cost(&fit.front, wear_f, c.truck.tyres_front),
+            &axle_cost(&fit.rear, wear_r, c.truck.tyres_rear),
+            m.payload_kg / 1000.0,
+        );
+        let feasible = constraints.startability.ok && constraints.handling.ok && constraints.ride.ok;
+        Ok(Report {
+            subject: subject(self, fit),
+            distance_km: km,
+            duration_s: d.drive_time_s + d.standstill_s,
+            mean_speed_kmh: km / ((d.drive_time_s + d.standstill_s) / 3600.0),
+            fuel: Fuel {
+                l_per_100km: l100,
+                litres,
+                kg: d.fuel_g / 1000.0,
+                bsfc_g_per_kwh: d.fuel_g / j_to_kwh(d.engine_positive_j).max(1e-12),
+            },
+            energy_kwh: EnergyKwh {
+                roll_front: j_to_kwh(d.roll_front_j),
+                roll_rear: j_to_kwh(d.roll_rear_j),
+                air: j_to_kwh(d.air_j),
+                grade: j_to_kwh(d.grade_j),
+                inertia: j_to_kwh(d.inertia_j),
+                brake: j_to_kwh(d.brake_j),
+                driveline_loss: j_to_kwh(d.driveline_loss_j),
+                tyre_slip: j_to_kwh(d.tyre_slip_j),
+                aux: j_to_kwh(d.aux_j),
+                engine_positive: j_to_kwh(d.engine_positive_j),
+            },
+            rrc: RrcSummary {
+                model: RrcModels {
+                    front: self.front.model,
+                    rear: self.rear.model,
+                },
+                front_mean: d.rrc_front_x_m / d.distance_m,
+                rear_mean: d.rrc_rear_x_m / d.distance_m,
+                outside_validity_fraction: outside,
+            },
+            wear: Wear {
+                front_mm_per_100km: wear_f,
+                rear_mm_per_100km: wear_r,
+                front_life_km: life_km(&fit.front, wear_f),
+                rear_life_km: life_km(&fit.rear, wear_r),
+                front_surface_temp_c: d.temp_front_x_m / d.distance_m,
+                rear_surface_temp_c: d.temp_rear_x_m / d.distance_m,
+            },
+            cost: Cost {
+                currency: e.currency.clone(),
+                mode: e.mode,
+                fuel_price_per_l: e.fuel_price_per_l,
+                breakdown: cb,
+            },
+            co2: Co2 {
+                kg_per_100km: crate::cost::co2_kg_per_100km(e, l100),
+            },
+            feasible,
+            constraints,
+            gear_shifts: d.gear_shifts,
+            warnings,
+        })
+    }
+}
+
+fn subject(p: &PreparedFitment<'_>, fit: &Fitment) -> Subject {
+    let c = p.compiled;
+    let m = &c.mission;
+    Subject {
+        tyre: fit.name(),
+        tyre_front: fit.front.name.clone(),
+        tyre_rear: fit.rear.name.clone(),
+        truck: c.truck.name.clone(),
+        mission: m.name.clone(),
+        road: c.cycle.name.clone(),
+        payload_kg: m.payload_kg,
+        load_type: m.load_type,
+        mass_kg: c.loads.mass_kg,
+        front_axle_kg: c.loads.front_n / G,
+        rear_axle_kg: c.loads.rear_n / G,
+        tread_depth_mm: fit.front.tread_depth_mm,
+        tyre_price: fit.front.price,
+    }
+}
+
+/// Life to the minimum depth [km] at a wear rate [mm/100 km]; infinite without wear.
+fn life_km(t: &Tyre, wear_mm_per_100km: f64) -> f64 {
+    crate::tyre::wear::tyre_life_km(t.tread_depth_mm, t.min_tread_depth_mm, wear_mm_per_100km)
+        .ok()
+        .flatten()
+        .unwrap_or(f64::INFINITY)
+}
+
+fn axle_cost(t: &Tyre, wear_mm_per_100km: f64, n: u32) -> crate::cost::AxleTyreCost {
+    crate::cost::AxleTyreCost {
+        wear_mm_per_100km,
+        tyre_price: t.price,
+        tyre_count: n,
+        new_tread_depth_mm: t.tread_depth_mm,
+        min_tread_depth_mm: t.min_tread_depth_mm,
+    }
+}
+
+impl crate::model::Compiled {
+    /// Prepare and evaluate a fitment (the convenience of [`Compiled::prepare`] +
+    /// [`PreparedFitment::evaluate`]).
+    ///
+    /// [`Compiled::prepare`]: crate::model::Compiled::prepare
+    pub fn evaluate(&self, fit: &Fitment) -> Result<Report> {
+        self.prepare(fit)?.evaluate()
+    }
+
+    /// Prepare, evaluate and record the per-step trace.
+    pub fn evaluate_with<R: Recorder>(&self, fit: &Fitment, rec: &mut R) -> Result<Report> {
+        self.prepare(fit)?.evaluate_with(rec)
+    }
+}
