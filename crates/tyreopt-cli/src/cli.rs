@@ -1,7 +1,7 @@
-//! Command-line definitions (clap) and dispatch. Subcommands live in `cmd_*.rs`.
+//! The command line (clap) and dispatch. Each subcommand and its arguments live in `cmd_*.rs`;
+//! arguments shared by several commands in `args.rs`.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use clap::{Parser, Subcommand};
 
 /// tyreopt — the cost of running a truck tyre: fuel + wear, subject to startability, handling and
 /// ride comfort (TyreOpt, Chalmers/Volvo GTT 2013).
@@ -15,11 +15,11 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Cmd {
     /// Compare tyres on roads (thesis Tables 4 and 5): the default tyres on both default roads.
-    Compare(CompareArgs),
+    Compare(crate::cmd_compare::CompareArgs),
     /// Evaluate one scenario (default: the first default tyre on LongHaul, full liquid load).
-    Evaluate(EvaluateArgs),
+    Evaluate(crate::cmd_evaluate::EvaluateArgs),
     /// Time `evaluate` on the default LongHaul scenario.
-    Bench(BenchArgs),
+    Bench(crate::cmd_bench::BenchArgs),
     /// The RRC surrogate: fit, predict, generate.
     #[command(subcommand)]
     Rrc(crate::cmd_rrc::RrcCmd),
@@ -36,97 +36,6 @@ pub enum Cmd {
     Fleet(crate::cmd_fleet::FleetArgs),
     /// Rerun thesis chapter 4 (Tables 2–6, Figures 13–22) and write a validation report.
     Validate(crate::cmd_validate::ValidateArgs),
-}
-
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
-    Csv,
-}
-
-/// Inputs shared by the commands that evaluate scenarios.
-#[derive(Args, Debug, Clone, Default)]
-pub struct ScenarioArgs {
-    /// Truck TOML file (default: the embedded 4x2 rigid truck).
-    #[arg(long)]
-    pub truck: Option<PathBuf>,
-    /// Tyre TOML file: one tyre, or a `[[tyre]]` list (default: the thesis's three tyres).
-    #[arg(long)]
-    pub tyre: Option<PathBuf>,
-    /// Tyre TOML file for the drive axle only (the first tyre of `--tyre` stays on the steer
-    /// axle): a mixed fitment with per-axle wear, life and cost.
-    #[arg(long)]
-    pub rear_tyre: Option<PathBuf>,
-    /// Mission TOML file (default: LongHaul; compare: LongHaul and RegionalDelivery).
-    #[arg(long)]
-    pub mission: Vec<PathBuf>,
-    /// Road profile replacing the mission's (`.csv` road or `.vdri` cycle).
-    #[arg(long, alias = "vdri")]
-    pub road: Option<PathBuf>,
-    /// Payload [kg] replacing the mission's.
-    #[arg(long, allow_negative_numbers = true)]
-    pub payload_kg: Option<f64>,
-    /// Load type: liquid or solid.
-    #[arg(long)]
-    pub load: Option<String>,
-    /// Drive the whole road at this constant speed [km/h] (thesis Figure 17).
-    #[arg(long, allow_negative_numbers = true)]
-    pub constant_speed_kmh: Option<f64>,
-    /// Factor on road height (thesis Table 6).
-    #[arg(long, allow_negative_numbers = true)]
-    pub road_height_scale: Option<f64>,
-    /// Road roughness: good, normal, bad, very-bad, or Φ0 in m³.
-    #[arg(long)]
-    pub roughness: Option<String>,
-    /// RRC model for tyres that do not choose one: surrogate or declared.
-    #[arg(long)]
-    pub rrc_model: Option<String>,
-    /// Outside the surrogate's validity region: error or clamp.
-    #[arg(long)]
-    pub rrc_policy: Option<String>,
-    /// FEA sample CSV for the RRC surrogate (default: the shipped reference set).
-    #[arg(long)]
-    pub rrc_samples: Option<PathBuf>,
-    /// Gear choice: thesis or fuel-optimal.
-    #[arg(long)]
-    pub shift: Option<String>,
-    /// Simulation distance step [m].
-    #[arg(long, allow_negative_numbers = true)]
-    pub step_m: Option<f64>,
-}
-
-#[derive(Args, Debug)]
-pub struct CompareArgs {
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
-}
-
-#[derive(Args, Debug)]
-pub struct EvaluateArgs {
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Print the report as JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the per-step trace as CSV to this file.
-    #[arg(long)]
-    pub trace: Option<PathBuf>,
-}
-
-#[derive(Args, Debug)]
-pub struct BenchArgs {
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Minimum measuring time [s].
-    #[arg(long, default_value_t = 2.0)]
-    pub seconds: f64,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {

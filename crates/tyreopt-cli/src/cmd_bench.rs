@@ -10,10 +10,23 @@
 //! prepare + evaluate of a new mission on an already loaded truck), `load_ms` (reading and
 //! validating the inputs, the RRC surrogate already fitted).
 
-use crate::cli::BenchArgs;
+use crate::args::ScenarioArgs;
+use clap::Args;
 use anyhow::Result;
 use std::time::Instant;
 use tyreopt::FitmentSpec;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Minimum measuring time [s].
+    #[arg(long, default_value_t = 2.0)]
+    pub seconds: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Mean time [s] of `f` over at least `min_s` seconds and `min_n` calls.
 fn time_it<T>(min_s: f64, min_n: u32, mut f: impl FnMut() -> tyreopt::Result<T>) -> Result<f64> {

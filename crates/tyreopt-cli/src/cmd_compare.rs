@@ -1,11 +1,21 @@
 //! `tyreopt compare`: tyres × roads, like thesis Tables 4 and 5, ranked by total cost per road.
 
-use crate::cli::{CompareArgs, Format};
+use crate::args::{Format, ScenarioArgs};
+use clap::Args;
 use crate::output;
 use anyhow::Result;
 use comfy_table::{Cell, CellAlignment, ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
 use rayon::prelude::*;
 use tyreopt::{FitmentSpec, Report};
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
 
 /// Evaluate every tyre on every mission: missions compiled once each, tyres in parallel, output
 /// order fixed (mission order, then ascending total cost, ties by input order).

@@ -1,9 +1,23 @@
 //! `tyreopt evaluate`: one scenario, as a readable summary or JSON, with an optional trace.
 
-use crate::cli::EvaluateArgs;
+use crate::args::ScenarioArgs;
+use clap::Args;
+use std::path::PathBuf;
 use crate::output;
 use anyhow::Result;
 use tyreopt::FitmentSpec;
+
+#[derive(Args, Debug)]
+pub struct EvaluateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the per-step trace as CSV to this file.
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+}
 
 pub fn run(a: &EvaluateArgs) -> Result<()> {
     let inp = output::inputs(&a.scenario, false)?;

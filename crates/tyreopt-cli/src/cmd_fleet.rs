@@ -1,7 +1,7 @@
 //! `tyreopt fleet`: a catalogue on many missions — the best tyre per mission, and the one tyre
 //! that is best for the whole fleet.
 
-use crate::cli::{Format, ScenarioArgs};
+use crate::args::{Format, ScenarioArgs};
 use crate::output;
 use anyhow::Result;
 use clap::Args;

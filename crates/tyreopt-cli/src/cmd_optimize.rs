@@ -2,14 +2,14 @@
 //! inside the RRC validity region subject to the three constraints, and its saving against the
 //! best tyre of the shipped catalogue; `--pareto`: the cost–ride front.
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::output::{self, usage};
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 use comfy_table::{ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 use std::path::PathBuf;
-use tyreopt::study::optimize::{self, Design, OptimizeSettings, Optimum};
+use tyreopt::study::optimize::{self, CatalogueBest, Design, OptimizeSettings, Optimum};
 use tyreopt::study::select;
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -48,13 +48,6 @@ pub struct OptimizeArgs {
 }
 
 #[derive(Serialize)]
-struct Best {
-    name: String,
-    total_per_100km: f64,
-    feasible: bool,
-}
-
-#[derive(Serialize)]
 struct OptJson<'a> {
     design: Design,
     total_per_100km: f64,
@@ -66,7 +59,7 @@ struct OptJson<'a> {
     feasible_starts: usize,
     tyre_price: f64,
     currency: &'a str,
-    best_catalogue: Option<Best>,
+    best_catalogue: Option<CatalogueBest>,
     saving_per_100km: Option<f64>,
     report: &'a tyreopt::Report,
 }
@@ -97,19 +90,8 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     }
     let o = optimize::optimize(&c, &base, &st)?;
     // The best feasible tyre of the shipped catalogue on the same compiled mission.
-    let ranked = select::rank(&c, &inp.rrc()?, &select::default_catalogue()?, false)?;
-    let best = ranked
-        .iter()
-        .find(|r| r.feasible())
-        .or_else(|| ranked.iter().find(|r| r.report.is_some()));
-    let best_j = best.map(|r| Best {
-        name: r.name.clone(),
-        total_per_100km: r.total_per_100km().unwrap_or(f64::NAN),
-        feasible: r.feasible(),
-    });
-    let saving = best
-        .and_then(|b| b.total_per_100km())
-        .map(|t| t - o.total_per_100km);
+    let best_j = optimize::best_catalogue(&c, &inp.rrc()?, &select::default_catalogue()?)?;
+    let saving = best_j.as_ref().map(|b| b.total_per_100km - o.total_per_100km);
     match a.format {
         OptFormat::Json => {
             let j = OptJson {

@@ -114,7 +114,7 @@ pub enum RrcCmd {
     /// visits against Table 1's region and the extended region.
     Check {
         #[command(flatten)]
-        scenario: crate::cli::ScenarioArgs,
+        scenario: crate::args::ScenarioArgs,
     },
     /// Write the reference sample set (stands in for FEA data; see data/rrc/README.md).
     Generate {
@@ -133,8 +133,7 @@ pub enum RrcCmd {
 /// Run a `tyreopt rrc` subcommand, printing to stdout.
 /// `rrc check`: one line per tyre × axle with the region at the lowest and highest speed
 /// (outside the extended region is what the `error` policy rejects).
-fn check(a: &crate::cli::ScenarioArgs) -> Result<()> {
-    use tyreopt::tyre::rrc_surrogate::{Region, RrcInputs, RrcSurrogate};
+fn check(a: &crate::args::ScenarioArgs) -> Result<()> {
     let inp = crate::output::inputs(a, true)?;
     let mut table = comfy_table::Table::new();
     table.load_style(comfy_table::presets::UTF8_FULL_CONDENSED);
@@ -154,34 +153,12 @@ fn check(a: &crate::cli::ScenarioArgs) -> Result<()> {
     let mut any_outside = false;
     for m in &inp.missions {
         let c = inp.compile(m)?;
-        let v: Vec<f64> = c.cycle().v_mean_mps.iter().map(|v| v * 3.6).collect();
-        let vmax = v.iter().cloned().fold(0.0, f64::max);
         for t in &inp.tyres {
-            let g = t.geometry().map_err(|e| e.prefixed("tyre"))?;
-            for (axle, load, n) in [
-                ("front", c.loads().front_n, inp.truck.tyres_front),
-                ("rear", c.loads().rear_n, inp.truck.tyres_rear),
-            ] {
-                let q = |speed_kmh: f64| RrcInputs {
-                    load_per_tyre_n: load / f64::from(n),
-                    speed_kmh,
-                    pressure_kpa: t.pressure_kpa,
-                    diameter_mm: g.diameter_mm,
-                    width_mm: g.width_mm,
-                    groove_mm: g.groove_mm,
-                };
-                let regions: Vec<Region> = v.iter().map(|s| RrcSurrogate::region(&q(*s))).collect();
-                let worst = if regions.contains(&Region::Outside) {
-                    Region::Outside
-                } else if regions.contains(&Region::Extended) {
-                    Region::Extended
-                } else {
-                    Region::Inside
-                };
-                let out = regions.iter().filter(|r| **r == Region::Outside).count() as f64
-                    / regions.len().max(1) as f64;
+            for chk in c.rrc_check(t)? {
+                let (axle, worst, out, vmax) =
+                    (chk.axle, chk.worst, chk.outside_fraction, chk.v_max_kmh);
                 any_outside |= out > 0.0;
-                let p = q(0.0).to_point();
+                let p = chk.query.to_point();
                 table.add_row(vec![
                     m.name.clone(),
                     t.name.clone(),
@@ -273,7 +250,7 @@ pub fn run(cmd: &RrcCmd) -> Result<()> {
             }
             let text = write_samples_csv(&generate_reference_samples(*n, *seed));
             match out {
-                Some(path) => write_atomic(path, &text),
+                Some(path) => crate::output::write_atomic(path, text.as_bytes()),
                 None => {
                     print!("{text}");
                     Ok(())
@@ -430,9 +407,7 @@ pub fn predictions_csv(points: &[RrcPoint], evals: &[RrcEval]) -> String {
 
 /// Write `text` to `path` via a temporary file in the same directory and a rename, so that an
 /// interrupted run never leaves a half-written file.
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    crate::output::write_atomic(path, text.as_bytes())
-}
+
 
 #[cfg(test)]
 mod tests {
@@ -493,15 +468,15 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("tyreopt-cmd-rrc-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("s.csv");
-        write_atomic(&path, "old\n").unwrap();
-        write_atomic(&path, "new\n").unwrap();
+        crate::output::write_atomic(&path, b"old\n").unwrap();
+        crate::output::write_atomic(&path, b"new\n").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "new\n");
         let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
-        assert!(write_atomic(&dir.join("missing-dir").join("x.csv"), "x").is_err());
+        assert!(crate::output::write_atomic(&dir.join("missing-dir").join("x.csv"), b"x").is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

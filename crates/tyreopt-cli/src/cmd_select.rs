@@ -1,7 +1,7 @@
 //! `tyreopt select`: rank a tyre catalogue for a mission — feasible first, then by total cost;
 //! each constraint's margin; tyres the model cannot evaluate listed last with the reason.
 
-use crate::cli::{Format, ScenarioArgs};
+use crate::args::{Format, ScenarioArgs};
 use crate::output::{self, usage};
 use anyhow::Result;
 use clap::Args;

@@ -1,7 +1,7 @@
 //! `tyreopt sweep`: one parameter over a range, six responses (thesis Figures 15–22), as CSV
 //! and as the thesis's 2×3 figure.
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::output::{self, usage};
 use anyhow::Result;
 use clap::Args;

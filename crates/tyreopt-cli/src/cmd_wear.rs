@@ -1,6 +1,6 @@
 //! `tyreopt wear calibrate`: set the wear constant so a reference tyre reaches a given life.
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::output;
 use anyhow::Result;
 use clap::{Args, Subcommand};

@@ -1,6 +1,6 @@
 //! Shared CLI helpers: building scenarios from flags, atomic file output, number formatting.
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use anyhow::Result;
 use std::path::Path;
 use tyreopt::formats::load::Loader;
@@ -96,8 +96,8 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
         if let Some(p) = a.payload_kg {
             m.payload_kg = p;
         }
-        if let Some(l) = &a.load {
-            m.load_type = l.parse().map_err(usage)?;
+        if let Some(l) = a.load {
+            m.load_type = l;
         }
         if a.constant_speed_kmh.is_some() {
             m.constant_speed_kmh = a.constant_speed_kmh;
@@ -112,31 +112,15 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
             m.driver.step_m = s;
         }
     }
-    if let Some(s) = &a.shift {
-        truck.powertrain.shift.strategy = match s.as_str() {
-            "thesis" => tyreopt::truck::ShiftStrategy::Thesis,
-            "fuel-optimal" => tyreopt::truck::ShiftStrategy::FuelOptimal,
-            _ => {
-                return Err(usage(format!(
-                    "--shift must be thesis or fuel-optimal, got {s:?}"
-                )));
-            }
-        };
+    if let Some(s) = a.shift {
+        truck.powertrain.shift.strategy = s;
     }
     let mut options = Options::default();
-    if let Some(m) = &a.rrc_model {
-        options.rrc_model = m.parse().map_err(usage)?;
+    if let Some(m) = a.rrc_model {
+        options.rrc_model = m;
     }
-    if let Some(p) = &a.rrc_policy {
-        options.rrc_policy = match p.as_str() {
-            "error" => tyreopt::tyre::rrc_surrogate::OutsidePolicy::Error,
-            "clamp" => tyreopt::tyre::rrc_surrogate::OutsidePolicy::Clamp,
-            _ => {
-                return Err(usage(format!(
-                    "--rrc-policy must be error or clamp, got {p:?}"
-                )));
-            }
-        };
+    if let Some(p) = a.rrc_policy {
+        options.rrc_policy = p;
     }
     if let Some(p) = &a.rrc_samples {
         options.rrc_samples = Some(p.display().to_string());
@@ -150,33 +134,13 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
     })
 }
 
-/// Write `bytes` to `path` atomically (temp file in the same folder, then rename), so a failed
-/// run never leaves a half-written file.
+/// Write `bytes` to `path` atomically (the library's one atomic writer: a temporary file in the
+/// same folder, fsynced, then renamed), so a failed run never leaves a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| usage(format!("{}: not a file path", path.display())))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| tyreopt::Error::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        tyreopt::Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        }
-    })?;
-    Ok(())
+    if path.file_name().is_none() {
+        return Err(usage(format!("{}: not a file path", path.display())));
+    }
+    Ok(tyreopt::formats::load::write_atomic(path, bytes)?)
 }
 
 /// Serialize rows to CSV text.

@@ -13,10 +13,12 @@
 
 mod assemble;
 mod calibrate;
+mod check;
 mod compile;
 mod prepare;
 mod report;
 
 pub use calibrate::{Axle, WearCalibration};
+pub use check::AxleRrcCheck;
 pub use compile::{Compiled, compile};
 pub use prepare::{PreparedAxle, PreparedFitment};

@@ -844,3 +844,35 @@ mod tests {
         assert!(e.contains("optimize.starts"), "{e}");
     }
 }
+
+/// The best tyre of a catalogue on the same compiled mission, for comparison with an optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CatalogueBest {
+    /// Fitment name.
+    pub name: String,
+    /// Its total cost [currency/100 km].
+    pub total_per_100km: f64,
+    /// Whether it meets every constraint.
+    pub feasible: bool,
+}
+
+/// The best catalogue tyre (each on both axles) on `compiled`: the cheapest feasible one, or
+/// the cheapest evaluable one when none is feasible; `None` when none can be evaluated.
+pub fn best_catalogue(
+    compiled: &Compiled,
+    rrc: &crate::tyre::RrcSetup,
+    catalogue: &[TyreSpec],
+) -> Result<Option<CatalogueBest>> {
+    let ranked = crate::study::select::rank(compiled, rrc, catalogue, false)?;
+    let best = ranked
+        .iter()
+        .find(|r| r.feasible())
+        .or_else(|| ranked.iter().find(|r| r.report.is_some()));
+    Ok(best.and_then(|r| {
+        Some(CatalogueBest {
+            name: r.name.clone(),
+            total_per_100km: r.total_per_100km()?,
+            feasible: r.feasible(),
+        })
+    }))
+}

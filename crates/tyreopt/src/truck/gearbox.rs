@@ -22,6 +22,18 @@ pub enum ShiftStrategy {
     FuelOptimal,
 }
 
+impl std::str::FromStr for ShiftStrategy {
+    type Err = String;
+    /// `thesis` or `fuel-optimal`.
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "thesis" => Ok(ShiftStrategy::Thesis),
+            "fuel-optimal" => Ok(ShiftStrategy::FuelOptimal),
+            _ => Err(format!("shift strategy must be thesis or fuel-optimal, got {s:?}")),
+        }
+    }
+}
+
 /// Shift-schedule settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
