@@ -4,11 +4,14 @@
 //! restated in `MODEL.md`: fuel (quasi-static backward drive-cycle simulation) plus tyre wear,
 //! subject to startability, handling and ride comfort.
 //!
-//! One spine: [`evaluate`] (or [`compile`] once per truck × mission, then
-//! [`Compiled::evaluate`] per fitment), one output schema: [`Report`].
+//! One path, in stages (module [`model`]): a [`Scenario`] of specs is loaded and validated
+//! once ([`Scenario::load`] → [`Inputs`]: the only file I/O is in [`formats::load`]);
+//! [`compile`] turns a (truck, mission) into a [`Compiled`] drive; [`Compiled::prepare`] turns a
+//! fitment into a [`PreparedFitment`]; [`PreparedFitment::evaluate`] gives the [`Report`], the
+//! one output schema. [`evaluate`] does all of it in one call.
 //!
 //! ```
-//! use tyreopt::{Fitment, Scenario, compile};
+//! use tyreopt::{Scenario, compile};
 //! # fn main() -> tyreopt::Result<()> {
 //! let s = Scenario::default_scenario()?; // 18 t rigid, Tyre 1, VECTO LongHaul, 11 t liquid load
 //! let r = tyreopt::evaluate(&s)?;
@@ -16,18 +19,24 @@
 //! // the energy balance closes: engine work = demands + losses
 //! let e = &r.energy_kwh;
 //! assert!((e.engine_positive - e.demand_sum()).abs() < 1e-6 * e.engine_positive);
-//! // compile once, evaluate many fitments on the same speed trace
-//! let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options)?;
+//! // load once, compile once per (truck, mission), then prepare and evaluate many fitments
+//! let inputs = s.load()?;
+//! let c = compile(&inputs.truck, &inputs.mission)?;
 //! for t in tyreopt::scenario::default_tyres()? {
-//!     let r = c.evaluate(&Fitment::same(t))?;
+//!     let fit = inputs.same(t)?; // validated once
+//!     let r = c.prepare(&fit)?.evaluate()?;
 //!     assert!(r.feasible && r.cost.total_per_100km > r.cost.fuel_per_100km);
 //! }
 //! # Ok(())
 //! # }
 //! ```
+//!
+//! Layers, each using only those before it: `units`, `error` → `surrogate` → `tyre`, `truck`,
+//! `mission` → `constraints`, `cost` → `report` → `drive`, `model` → `formats` (loading) →
+//! `scenario` → `study`.
 
-// Doc comments state units in brackets, `[kg]`, `[m/s]`, `[N/rad]`: units, not intra-doc links.
-#![allow(rustdoc::broken_intra_doc_links)]
+// Doc comments escape unit brackets (`\[kg\]`) so they are not taken for intra-doc links.
+#![warn(missing_docs)]
 
 pub mod constraints;
 pub mod cost;
