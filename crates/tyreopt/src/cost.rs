@@ -20,88 +20,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_non_negative, check_positive, check_range};
+use crate::error::{Error, Result, check_non_negative, check_positive};
 
-/// Default CO2 per litre of diesel [kg/L]: 3.15 kg CO2/kg fuel × 0.835 kg/L = 2.63. Sources:
-/// VECTO-NOTES §4 (the factor implied by VECTO's .vsum is 3.13–3.16 kg CO2/kg, density
-/// 0.832–0.836 kg/L); MODEL.md §4 (density 0.835 kg/L).
-pub const DIESEL_CO2_KG_PER_L: f64 = 3.15 * 0.835;
-
-/// Which form of eq 32 to use. Serialised lowercase: `"thesis"`, `"peraxle"` (also accepted:
-/// `"per_axle"`, `"per-axle"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum CostMode {
-    /// Eq 32 exactly: front wear, front tyre, new tread depth, for all tyres.
-    Thesis,
-    /// Each axle's own wear, tyre price and count, over usable depth (new − minimum). Default.
-    #[default]
-    #[serde(alias = "per_axle", alias = "peraxle")]
-    PerAxle,
-}
-
-/// The mission's economics: prices, currency, cost mode, CO2 factor.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Economics {
-    /// Fuel price [currency per litre], ≥ 0 (default 13.60, the thesis's SEK/L, thesis 4.2).
-    pub fuel_price_per_l: f64,
-    /// Currency label for reports, non-empty (default `"SEK"`, as in the thesis).
-    pub currency: String,
-    /// Cost mode (default [`CostMode::PerAxle`]).
-    pub mode: CostMode,
-    /// CO2 emitted per litre of fuel [kg/L], ≥ 0 (default [`DIESEL_CO2_KG_PER_L`] = 2.63).
-    pub co2_kg_per_l: f64,
-    /// Fuel density [kg/L] (diesel 0.835; VECTO-NOTES §4: the vsum implies 0.832–0.836).
-    pub fuel_density_kg_per_l: f64,
-}
-
-impl Default for Economics {
-    fn default() -> Self {
-        Self {
-            fuel_price_per_l: 13.60,
-            currency: "SEK".to_string(),
-            mode: CostMode::PerAxle,
-            co2_kg_per_l: DIESEL_CO2_KG_PER_L,
-            fuel_density_kg_per_l: 0.835,
-        }
-    }
-}
-
-impl Economics {
-    /// Check the fields; errors name `economics.<field>`.
-    pub fn validate(&self) -> Result<()> {
-        self.validate_at("economics")
-    }
-
-    /// Check the fields; errors name `<prefix>.<field>`.
-    pub fn validate_at(&self, prefix: &str) -> Result<()> {
-        at(
-            prefix,
-            check_non_negative("fuel_price_per_l", self.fuel_price_per_l),
-        )?;
-        at(
-            prefix,
-            check_non_negative("co2_kg_per_l", self.co2_kg_per_l),
-        )?;
-        at(
-            prefix,
-            check_range(
-                "fuel_density_kg_per_l",
-                self.fuel_density_kg_per_l,
-                0.5,
-                1.2,
-            ),
-        )?;
-        if self.currency.trim().is_empty() {
-            return Err(Error::invalid(
-                format!("{prefix}.currency"),
-                "must be a non-empty label such as \"SEK\" or \"EUR\"",
-            ));
-        }
-        Ok(())
-    }
-}
+pub use crate::mission::economics::{CostMode, DIESEL_CO2_KG_PER_L, Economics};
 
 /// One axle's tyre inputs to the cost.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

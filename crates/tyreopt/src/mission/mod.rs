@@ -2,6 +2,7 @@
 //! and requirements — the operating environment `p` of MODEL.md §1.
 
 pub mod driver;
+pub mod economics;
 pub mod road;
 
 use crate::error::{Error, Result, check_positive, check_range};
@@ -9,7 +10,7 @@ use crate::truck::LoadType;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use crate::cost::Economics;
+pub use economics::Economics;
 pub use driver::{AccelLimits, Cycle, DriverSettings};
 pub use road::RoadProfile;
 
