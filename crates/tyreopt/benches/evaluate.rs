@@ -3,6 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use tyreopt::drive::{OptimalTable, simulate};
+use tyreopt::mission::driver::VehicleForDriver;
+use tyreopt::truck::Curve;
 use tyreopt::{Scenario, compile};
 
 fn bench_evaluate(c: &mut Criterion) {
@@ -52,4 +55,106 @@ fn bench_studies(c: &mut Criterion) {
 }
 
 criterion_group!(studies, bench_studies);
-criterion_main!(benches, studies);
+/// The parts of one evaluate (preparation, the drive loop alone, the constraints) and the
+/// per-mission pieces of compile (driver model, ride grid) and the per-truck engine table.
+fn bench_parts(c: &mut Criterion) {
+    let s = Scenario::default_scenario().expect("default scenario");
+    let comp = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).expect("compile");
+    let (fa, ra, prep) = comp.prepare(&s.fitment).expect("prepare");
+    let mut g = c.benchmark_group("parts");
+    g.bench_function("prepare", |b| {
+        b.iter(|| black_box(comp.prepare(black_box(&s.fitment)).expect("prepare")))
+    });
+    let table = comp.table.as_deref();
+    g.bench_function("simulate", |b| {
+        b.iter(|| {
+            black_box(simulate(
+                black_box(&comp.cycle),
+                &comp.vehicle,
+                &comp.driveline,
+                table,
+                black_box(&prep),
+                &mut (),
+            ))
+        })
+    });
+    g.bench_function("constraints", |b| {
+        b.iter(|| {
+            black_box(
+                tyreopt::constraints::assemble::evaluate_constraints(
+                    &comp,
+                    black_box(&s.fitment),
+                    &fa,
+                    &ra,
+                )
+                .expect("constraints"),
+            )
+        })
+    });
+    // Per-mission pieces of compile.
+    let road = tyreopt::scenario::load_road(&s.mission.road).expect("road");
+    let limits = tyreopt::scenario::load_accel_limits(&s.mission.driver.acceleration_limits)
+        .expect("limits");
+    let dl = &comp.driveline;
+    let r = s
+        .fitment
+        .rear
+        .geometry("tyre")
+        .expect("geometry")
+        .rolling_radius_m;
+    let (v, f): (Vec<f64>, Vec<f64>) = (0..=200)
+        .map(|k| {
+            let vk = k as f64 * 0.2;
+            let best = (0..dl.total_ratio.len())
+                .map(|g| {
+                    let i = dl.total_ratio[g];
+                    let n = (vk / r * i * 60.0 / (2.0 * std::f64::consts::PI))
+                        .max(dl.engine.idle_speed_rpm);
+                    dl.engine.full_load_nm(n) * i * dl.efficiency[g] / r
+                })
+                .fold(0.0f64, f64::max);
+            (vk, best)
+        })
+        .unzip();
+    let m = comp.loads.mass_kg;
+    let drv = VehicleForDriver {
+        mass_kg: m,
+        effective_mass_kg: m * 1.04,
+        cd_a_m2: s.truck.cd_a_m2,
+        air_density_kg_m3: s.mission.air_density_kg_m3,
+        max_traction_n: Curve::new("max traction", v, f).expect("curve"),
+    };
+    g.bench_function("driver_compile", |b| {
+        b.iter(|| {
+            black_box(
+                tyreopt::mission::driver::compile(
+                    black_box(&road),
+                    &s.mission.driver,
+                    &limits,
+                    &drv,
+                    s.mission.constant_speed_kmh,
+                    s.mission.road_height_scale,
+                    s.mission.lateral_accel_rms_m_s2,
+                )
+                .expect("driver"),
+            )
+        })
+    });
+    g.bench_function("ride_grid", |b| {
+        b.iter(|| {
+            black_box(
+                tyreopt::constraints::RideSettings::default()
+                    .grid()
+                    .expect("grid"),
+            )
+        })
+    });
+    g.sample_size(10);
+    g.bench_function("optimal_table", |b| {
+        b.iter(|| black_box(OptimalTable::new(black_box(dl))))
+    });
+    g.finish();
+}
+
+criterion_group!(parts, bench_parts);
+criterion_main!(benches, studies, parts);

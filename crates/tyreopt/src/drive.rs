@@ -102,16 +102,27 @@ impl AxleSpeedTable {
     /// (RRC, K·factor, rise) at speed [m/s], linear interpolation, clamped.
     #[inline]
     pub fn at(&self, v_mps: f64) -> [f64; 3] {
-        let n = self.nodes.len();
-        let f = (v_mps * self.dv_inv).max(0.0).min((n - 1) as f64);
-        let i = (f as usize).min(n - 2);
-        let t = f - i as f64;
+        let (i, t) =
+            crate::mission::driver::speed_grid_position(v_mps, self.nodes.len(), self.dv_inv);
+        self.at_node(i, t)
+    }
+
+    /// As [`AxleSpeedTable::at`] from the interval `i` and the fraction `t` within it (see
+    /// [`Cycle::speed_node`]); `i + 1` must be a node.
+    #[inline]
+    pub fn at_node(&self, i: usize, t: f64) -> [f64; 3] {
         let (a, b) = (&self.nodes[i], &self.nodes[i + 1]);
         [
             a[0] + t * (b[0] - a[0]),
             a[1] + t * (b[1] - a[1]),
             a[2] + t * (b[2] - a[2]),
         ]
+    }
+
+    /// Whether this table lies on the grid (nodes, 1 / spacing) `grid`, e.g. [`Cycle::speed_grid`].
+    #[inline]
+    pub fn on_grid(&self, grid: (usize, f64)) -> bool {
+        self.nodes.len() == grid.0 && self.dv_inv == grid.1
     }
 }
 
@@ -512,6 +523,46 @@ impl OptimalTable {
         fw >= 0.0 && fw <= (self.nw - 1) as f64 && fp >= 0.0 && fp <= (self.np - 1) as f64
     }
 
+    /// [`OptimalTable::at`] where [`OptimalTable::covers`], else `None` (one index computation
+    /// for both).
+    #[inline]
+    pub fn lookup(&self, w_wheel: f64, p_wheel: f64) -> Option<([f64; 3], usize)> {
+        let fw = (w_wheel - self.w_min) * self.dw_inv;
+        let fp = (p_wheel - self.p0) * self.dp_inv;
+        if !(fw >= 0.0 && fw <= (self.nw - 1) as f64 && fp >= 0.0 && fp <= (self.np - 1) as f64) {
+            return None;
+        }
+        Some(self.interpolate(fw, fp))
+    }
+
+    /// Bilinear interpolation at grid coordinates (fw, fp), both within the grid.
+    #[inline(always)]
+    fn interpolate(&self, fw: f64, fp: f64) -> ([f64; 3], usize) {
+        let iw = (fw as usize).min(self.nw - 2);
+        let ip = (fp as usize).min(self.np - 2);
+        let tw = fw - iw as f64;
+        let tp = fp - ip as f64;
+        let r0 = iw * self.np + ip;
+        let r1 = r0 + self.np;
+        let (a, b) = (&self.nodes[r0], &self.nodes[r0 + 1]);
+        let (c, d) = (&self.nodes[r1], &self.nodes[r1 + 1]);
+        let mut out = [0.0; 3];
+        for k in 0..3 {
+            let (ak, bk, ck, dk) = (a[k] as f64, b[k] as f64, c[k] as f64, d[k] as f64);
+            let x = ak + tp * (bk - ak);
+            let y = ck + tp * (dk - ck);
+            out[k] = x + tw * (y - x);
+        }
+        let near = if tw < 0.5 {
+            if tp < 0.5 { a } else { b }
+        } else if tp < 0.5 {
+            c
+        } else {
+            d
+        };
+        (out, near[3] as usize)
+    }
+
     /// Interpolated (fuel g/s, engine power W, load fraction) and the nearest node's gear.
     #[inline]
     pub fn at(&self, w_wheel: f64, p_wheel: f64) -> ([f64; 3], usize) {
@@ -566,12 +617,192 @@ pub fn simulate<R: Recorder>(
     fit: &Prepared,
     rec: &mut R,
 ) -> DriveResult {
-    let eng = &dl.engine;
     let strategy = veh.powertrain.shift.strategy;
     let table = match strategy {
         ShiftStrategy::FuelOptimal => table,
         ShiftStrategy::Thesis => None,
     };
+    if let Some(tab) = table
+        && !R::ACTIVE
+        && fit.front.speed_terms.on_grid(cyc.speed_grid)
+        && fit.rear.speed_terms.on_grid(cyc.speed_grid)
+    {
+        return simulate_quiet(cyc, veh, dl, tab, fit);
+    }
+    simulate_general(cyc, veh, dl, table, fit, rec)
+}
+
+/// The fast path of [`simulate`]: tabulated fuel-optimal choice, no trace, speed tables on the
+/// cycle's grid (so each cell's table position is precomputed). Bit for bit the same result as
+/// [`simulate_general`] (the same operations in the same order; tested).
+fn simulate_quiet(
+    cyc: &Cycle,
+    veh: &Vehicle,
+    dl: &Driveline,
+    tab: &OptimalTable,
+    fit: &Prepared,
+) -> DriveResult {
+    let eng = &dl.engine;
+    let m = veh.mass_kg;
+    let mg = m * G;
+    let m_eff = fit.effective_mass_kg;
+    let k_air = veh.k_air;
+    let (fzf, fzr) = (veh.front_load_n, veh.rear_load_n);
+    let r_drive = fit.rear.radius_m;
+    let inv_cx_r = 1.0 / fit.rear.slip_stiffness_n;
+    let share_f = fzf / (fzf + fzr);
+    let share_r = 1.0 - share_f;
+    let inv_nf = 1.0 / f64::from(fit.front.n_tyres);
+    let inv_nr = 1.0 / f64::from(fit.rear.n_tyres);
+    let (wear_f, wear_r) = (&fit.front.wear, &fit.rear.wear);
+    let (st_f, st_r) = (&fit.front.speed_terms, &fit.rear.speed_terms);
+    let aux_w = dl.aux_w;
+    let mut out = DriveResult::default();
+
+    let idle = eng.idle_speed_rpm;
+    let w_idle = crate::units::rpm_to_radps(idle);
+    let idle_fuel = eng.fuel_g_per_s(idle, dl.aux_w / w_idle);
+    out.standstill_s = cyc.stop_s.iter().filter(|s| **s > 0.0).sum();
+    let mut fuel_g = idle_fuel * out.standstill_s;
+    let mut aux_j = aux_w * out.standstill_s;
+    let mut engine_positive_j = aux_w * out.standstill_s;
+
+    let n = cyc.len();
+    let (v_mean, dt_s, ds_m) = (&cyc.v_mean_mps[..n], &cyc.dt_s[..n], &cyc.ds_m[..n]);
+    let (sin_a, cos_a, v2) = (&cyc.sin_a[..n], &cyc.cos_a[..n], &cyc.v2_mean[..n]);
+    let (acc, curv) = (&cyc.accel_mps2[..n], &cyc.curvature_per_m[..n]);
+    let (node, frac) = (&cyc.speed_node[..n], &cyc.speed_frac[..n]);
+    let (mut roll_front_j, mut roll_rear_j, mut air_j, mut grade_j, mut inertia_j) =
+        (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut rrc_front_x_m, mut rrc_rear_x_m) = (0.0, 0.0);
+    let (mut wear_front_mm, mut wear_rear_mm, mut temp_front_x_m, mut temp_rear_x_m) =
+        (0.0, 0.0, 0.0, 0.0);
+    let (mut driveline_loss_j, mut tyre_slip_j, mut brake_j, mut drive_time_s) =
+        (0.0, 0.0, 0.0, 0.0);
+    let mut gear = 0usize;
+    let mut gear_shifts = 0u32;
+    let mut max_frac = 0.0f64;
+    let mut exceeded = 0u32;
+    // Two passes per block of cells: the vehicle and tyre side, then the engine side. Each
+    // cell's chain (forces → slip → wheel speed → engine table) is long, and a block of
+    // independent short iterations lets the processor overlap cells; every accumulator still
+    // adds its cells in order, so the sums are the same.
+    const BLOCK: usize = 64;
+    let mut w_buf = [0.0f64; BLOCK];
+    let mut t_buf = [0.0f64; BLOCK];
+    let mut e_buf = [0.0f64; BLOCK];
+    let mut start = 0;
+    while start < n {
+        let len = BLOCK.min(n - start);
+        let cells = start..start + len;
+        for (j, i) in cells.clone().enumerate() {
+            let v = v_mean[i];
+            let ds = ds_m[i];
+            let (sa, ca) = (sin_a[i], cos_a[i]);
+            let (k, t) = (node[i] as usize, frac[i]);
+            let [rrc_f, kf_f, rise_f] = st_f.at_node(k, t);
+            let [rrc_r, kf_r, rise_r] = st_r.at_node(k, t);
+            let f_roll_f = rrc_f * fzf * ca;
+            let f_roll_r = rrc_r * fzr * ca;
+            let f_air = k_air * v2[i];
+            let f_grade = mg * sa;
+            let f_inert = m_eff * acc[i];
+            let f_wheel = f_roll_f + f_roll_r + f_inert + f_air + f_grade;
+            // Ground shear per axle (see `simulate_general`); `-x + f·1` is exactly `f − x`
+            // and `-x + f·0` is `-x`, so one expression serves traction and braking.
+            let traction = f_wheel >= 0.0;
+            let sf = if traction { 0.0 } else { share_f };
+            let sr = if traction { 1.0 } else { share_r };
+            let g_f = -f_roll_f + f_wheel * sf;
+            let g_r = -f_roll_r + f_wheel * sr;
+            roll_front_j += f_roll_f * ds;
+            roll_rear_j += f_roll_r * ds;
+            air_j += f_air * ds;
+            grade_j += f_grade * ds;
+            inertia_j += f_inert * ds;
+            rrc_front_x_m += rrc_f * ds;
+            rrc_rear_x_m += rrc_r * ds;
+            let kappa = curv[i];
+            let (wf, tf) = wear_f.wear_and_temperature(v, g_f * inv_nf, kappa, kf_f, rise_f);
+            let (wr, tr) = wear_r.wear_and_temperature(v, g_r * inv_nr, kappa, kf_r, rise_r);
+            wear_front_mm += wf * ds;
+            wear_rear_mm += wr * ds;
+            temp_front_x_m += tf * ds;
+            temp_rear_x_m += tr * ds;
+            let s_x = (g_r * inv_cx_r).clamp(-0.5, 0.5);
+            let one_minus_s = 1.0 - s_x;
+            let dt = dt_s[i];
+            tyre_slip_j += g_r * v * dt * (s_x / one_minus_s);
+            w_buf[j] = v / (r_drive * one_minus_s);
+            t_buf[j] = f_wheel * r_drive;
+            e_buf[j] = f_wheel * ds;
+        }
+        for (j, i) in cells.enumerate() {
+            let (w_wheel, t_wheel, e_wheel) = (w_buf[j], t_buf[j], e_buf[j]);
+            let g_prev = gear;
+            let (fuel_rate, p_eng, fr) = match tab.lookup(w_wheel, t_wheel * w_wheel) {
+                Some(([f, p, fr], g)) => {
+                    gear = g;
+                    (f, p, fr)
+                }
+                None => {
+                    let e = dl.fuel_optimal(w_wheel, t_wheel);
+                    gear = e.gear;
+                    (e.fuel_g_per_s, e.power_w, e.load_fraction)
+                }
+            };
+            gear_shifts += u32::from(gear != g_prev && i > 0);
+            max_frac = if fr > max_frac { fr } else { max_frac };
+            exceeded += u32::from(fr > 1.0 + 1e-9);
+            let dt = dt_s[i];
+            let e_aux = aux_w * dt;
+            let e_eng = p_eng * dt;
+            driveline_loss_j += e_eng - e_aux - e_wheel;
+            aux_j += e_aux;
+            let pos = e_eng > 0.0;
+            engine_positive_j += if pos { e_eng } else { 0.0 };
+            brake_j += if pos { 0.0 } else { -e_eng };
+            fuel_g += fuel_rate * dt;
+            drive_time_s += dt;
+        }
+        start += len;
+    }
+    out.roll_front_j = roll_front_j;
+    out.roll_rear_j = roll_rear_j;
+    out.air_j = air_j;
+    out.grade_j = grade_j;
+    out.inertia_j = inertia_j;
+    out.brake_j = brake_j;
+    out.driveline_loss_j = driveline_loss_j;
+    out.tyre_slip_j = tyre_slip_j;
+    out.aux_j = aux_j;
+    out.engine_positive_j = engine_positive_j;
+    out.fuel_g = fuel_g;
+    out.drive_time_s = drive_time_s;
+    out.distance_m = cyc.distance_m;
+    out.rrc_front_x_m = rrc_front_x_m;
+    out.rrc_rear_x_m = rrc_rear_x_m;
+    out.full_load_exceeded_steps = exceeded;
+    out.max_torque_fraction = max_frac;
+    out.gear_shifts = gear_shifts;
+    out.wear_front_mm = wear_front_mm;
+    out.wear_rear_mm = wear_rear_mm;
+    out.temp_front_x_m = temp_front_x_m;
+    out.temp_rear_x_m = temp_rear_x_m;
+    out
+}
+
+/// [`simulate`] for every case (traces, direct choice, the thesis schedule).
+fn simulate_general<R: Recorder>(
+    cyc: &Cycle,
+    veh: &Vehicle,
+    dl: &Driveline,
+    table: Option<&OptimalTable>,
+    fit: &Prepared,
+    rec: &mut R,
+) -> DriveResult {
+    let eng = &dl.engine;
+    let strategy = veh.powertrain.shift.strategy;
     let m = veh.mass_kg;
     let m_eff = fit.effective_mass_kg;
     let (fzf, fzr) = (veh.front_load_n, veh.rear_load_n);
@@ -757,4 +988,47 @@ pub fn simulate<R: Recorder>(
     }
     out.distance_m = cyc.distance_m;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{Scenario, compile, default_missions, default_tyres};
+
+    /// The fast path must reproduce the general loop bit for bit, on every default mission, for
+    /// each default tyre, a mixed fitment, a constant speed and a doubled road height.
+    #[test]
+    fn quiet_fast_path_equals_the_general_loop_bit_for_bit() {
+        let base = Scenario::default_scenario().unwrap();
+        let tyres = default_tyres().unwrap();
+        let mut cases = Vec::new();
+        for m in default_missions().unwrap() {
+            for t in &tyres {
+                let mut s = base.clone();
+                s.mission = m.clone();
+                s.fitment = crate::Fitment::same(t.clone());
+                cases.push(s);
+            }
+        }
+        let mut mixed = base.clone();
+        mixed.fitment.rear = tyres[tyres.len() - 1].clone();
+        cases.push(mixed);
+        let mut constant = base.clone();
+        constant.mission.constant_speed_kmh = Some(70.0);
+        cases.push(constant);
+        let mut hilly = base.clone();
+        hilly.mission.road_height_scale = 2.0;
+        cases.push(hilly);
+        for s in &cases {
+            let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
+            let (_, _, prep) = c.prepare(&s.fitment).unwrap();
+            let table = c.table.as_deref();
+            assert!(table.is_some());
+            assert!(prep.front.speed_terms.on_grid(c.cycle.speed_grid));
+            let fast = simulate(&c.cycle, &c.vehicle, &c.driveline, table, &prep, &mut ());
+            let general =
+                simulate_general(&c.cycle, &c.vehicle, &c.driveline, table, &prep, &mut ());
+            assert_eq!(fast, general, "{}", s.mission.name);
+        }
+    }
 }

@@ -141,6 +141,25 @@ pub struct Cycle {
     pub duration_s: f64,
     /// Time at standstill [s].
     pub standstill_s: f64,
+    /// The per-fitment speed tables' grid over this drive's speeds
+    /// ([`crate::tyre::SpeedTable::grid`] of the highest node speed, the range the evaluation
+    /// tabulates): (number of nodes, 1 / spacing [s/m]).
+    pub speed_grid: (usize, f64),
+    /// Per cell: the speed-table interval of the mean speed on [`Cycle::speed_grid`]
+    /// (left node index), computed once so the drive loop's table lookups need no arithmetic.
+    pub speed_node: Vec<u32>,
+    /// Per cell: the position of the mean speed within its speed-table interval [0, 1].
+    pub speed_frac: Vec<f64>,
+}
+
+/// Interval index and fraction of `v_mps` on a uniform grid from 0 with `n` >= 2 nodes and
+/// inverse spacing `dv_inv`, clamped to the grid (the lookup of
+/// [`crate::drive::AxleSpeedTable::at`] and [`crate::tyre::SpeedTable::at`]).
+#[inline]
+pub fn speed_grid_position(v_mps: f64, n: usize, dv_inv: f64) -> (usize, f64) {
+    let f = (v_mps * dv_inv).max(0.0).min((n - 1) as f64);
+    let i = (f as usize).min(n - 2);
+    (i, f - i as f64)
 }
 
 impl Cycle {
@@ -434,6 +453,17 @@ fn assemble(
             curv_c[i] = (lateral_accel_rms_m_s2 / v2).min(1.0 / 15.0);
         }
     }
+    // The speed tables' grid is set by the highest node speed (as the evaluation builds them).
+    let v_top = nodes.iter().cloned().fold(0.0f64, f64::max);
+    let (n_grid, dv) = crate::tyre::SpeedTable::grid(v_top);
+    let dv_inv = 1.0 / dv;
+    let (speed_node, speed_frac): (Vec<u32>, Vec<f64>) = v_mean
+        .iter()
+        .map(|&v| {
+            let (i, t) = speed_grid_position(v, n_grid, dv_inv);
+            (i as u32, t)
+        })
+        .unzip();
     Cycle {
         name,
         base_step_m: ds,
@@ -452,6 +482,9 @@ fn assemble(
         distance_m: ds * n_fine as f64,
         duration_s: t + standstill,
         standstill_s: standstill,
+        speed_grid: (n_grid, dv_inv),
+        speed_node,
+        speed_frac,
     }
 }
 

@@ -389,6 +389,27 @@ impl WearModel {
     }
 }
 
+impl WearModel {
+    /// (wear [mm/m], surface temperature [°C]) of [`WearModel::rate_from_terms`], without the
+    /// combined slip (a square root only traces need). The same operations, so bit for bit
+    /// the same values.
+    #[inline(always)]
+    pub fn wear_and_temperature(
+        &self,
+        speed_mps: f64,
+        f_x_n: f64,
+        curvature_per_m: f64,
+        k_factor_mm_per_j: f64,
+        rise_k: f64,
+    ) -> (f64, f64) {
+        let s_x = f_x_n / self.c_x_n;
+        let s_curve = self.curve_slip_per_v2k * speed_mps * speed_mps * curvature_per_m.abs();
+        let s_y_sq = self.toe_slip_sq + s_curve * s_curve;
+        let energy_n = self.c_x_n * s_x * s_x + self.c_alpha_n_per_rad * s_y_sq;
+        (k_factor_mm_per_j * energy_n, self.ambient_c + rise_k)
+    }
+}
+
 /// Running sum of wear along the road: Σ rate·Δs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct WearAccumulator {
