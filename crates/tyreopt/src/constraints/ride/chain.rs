@@ -335,10 +335,134 @@ impl LinearModel {
         speed_mps: f64,
         weighted: bool,
     ) -> Result<f64> {
+        if let Some(chain) = self.chain() {
+            return self.mean_square_chain(&chain, grid, road, speed_mps, weighted);
+        }
+        self.mean_square_dense(grid, road, speed_mps, weighted)
+    }
+
+    /// [`LinearModel::mean_square`] by a pivoted dense solve at every frequency.
+    fn mean_square_dense(
+        &self,
+        grid: &RideGrid,
+        road: &RoadRoughness,
+        speed_mps: f64,
+        weighted: bool,
+    ) -> Result<f64> {
         let mut sum = 0.0;
         for i in 0..grid.f_hz.len() {
             let f = grid.f_hz[i];
             let h = self.acceleration_transfer(2.0 * PI * f, speed_mps)?;
+            let w2 = if weighted { grid.wk2[i] } else { 1.0 };
+            sum += grid.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, speed_mps);
+        }
+        if sum.is_finite() {
+            Ok(sum)
+        } else {
+            Err(Error::Numerical(
+                "ride model: non-finite r.m.s. integral".into(),
+            ))
+        }
+    }
+}
+
+/// A chain model (K and C tridiagonal: every element joins neighbouring DOFs, as in the
+/// quarter truck) with one undelayed road input: its dynamic stiffness is tridiagonal, so each
+/// frequency is solved by elimination down the chain in O(n) instead of a pivoted dense solve.
+#[derive(Debug, Clone, Copy)]
+struct Chain {
+    input: RoadInput,
+}
+
+impl LinearModel {
+    fn chain(&self) -> Option<Chain> {
+        if self.n_inputs != 1 || self.inputs[0].offset_m != 0.0 {
+            return None;
+        }
+        for i in 0..self.n {
+            for j in 0..self.n {
+                let outside = i.abs_diff(j) > 1 && (self.k[i][j] != 0.0 || self.c[i][j] != 0.0);
+                if outside || self.k[i][j] != self.k[j][i] || self.c[i][j] != self.c[j][i] {
+                    return None;
+                }
+            }
+        }
+        Some(Chain {
+            input: self.inputs[0],
+        })
+    }
+
+    /// Output displacement per road height at angular frequency `w` for a [`Chain`]:
+    /// elimination down the chain without pivoting (the dynamic stiffness of a damped chain
+    /// keeps its pivots well away from zero); `None` if a pivot is tiny, and then the caller
+    /// uses the pivoted dense solve.
+    #[inline]
+    fn chain_response(&self, ch: &Chain, w: f64) -> Option<Complex64> {
+        let n = self.n;
+        let w2 = w * w;
+        let mut scale = 0.0f64;
+        let mut d = [Complex64::new(0.0, 0.0); MAX_DOF];
+        let mut e = [Complex64::new(0.0, 0.0); MAX_DOF];
+        for i in 0..n {
+            let re = self.k[i][i] - w2 * self.mass[i];
+            let im = w * self.c[i][i];
+            d[i] = Complex64::new(re, im);
+            scale = scale.max(re.abs() + im.abs());
+            if i + 1 < n {
+                let (re, im) = (self.k[i][i + 1], w * self.c[i][i + 1]);
+                e[i] = Complex64::new(re, im);
+                scale = scale.max(re.abs() + im.abs());
+            }
+        }
+        let tiny = 1e-13 * scale;
+        let mut b = [Complex64::new(0.0, 0.0); MAX_DOF];
+        b[ch.input.dof] = Complex64::new(ch.input.k_n_per_m, w * ch.input.c_ns_per_m);
+        // Forward: p_k = d_k − e_(k−1)²/p_(k−1) (symmetric), y_k = b_k − e_(k−1)·y_(k−1)/p_(k−1).
+        let mut inv_p = [Complex64::new(0.0, 0.0); MAX_DOF];
+        let mut p = d[0];
+        for k in 0..n {
+            if k > 0 {
+                let l = e[k - 1] * inv_p[k - 1];
+                p = d[k] - l * e[k - 1];
+                b[k] -= l * b[k - 1];
+            }
+            let m2 = p.norm_sqr();
+            if !(m2.sqrt() > tiny) {
+                return None;
+            }
+            inv_p[k] = p.conj() * (1.0 / m2);
+        }
+        let mut x = b[n - 1] * inv_p[n - 1];
+        let mut out = if self.output == n - 1 {
+            x
+        } else {
+            Complex64::new(0.0, 0.0)
+        };
+        for k in (0..n - 1).rev() {
+            x = (b[k] - e[k] * x) * inv_p[k];
+            if k == self.output {
+                out = x;
+            }
+        }
+        Some(out)
+    }
+
+    fn mean_square_chain(
+        &self,
+        ch: &Chain,
+        grid: &RideGrid,
+        road: &RoadRoughness,
+        speed_mps: f64,
+        weighted: bool,
+    ) -> Result<f64> {
+        let mut sum = 0.0;
+        for i in 0..grid.f_hz.len() {
+            let f = grid.f_hz[i];
+            let w = 2.0 * PI * f;
+            let h = match self.chain_response(ch, w) {
+                Some(x) => x * (-(w * w)),
+                None => self.acceleration_transfer(w, speed_mps)?,
+            };
             let w2 = if weighted { grid.wk2[i] } else { 1.0 };
             sum += grid.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, speed_mps);
         }
@@ -565,6 +689,31 @@ fn jacobi_eigen(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn chain_solve_matches_the_dense_solve() {
+        use crate::constraints::ride::{RideModel, RideSettings, tests::quarter};
+        let g = RideSettings::default().grid().unwrap();
+        let road = RoadRoughness::from_class(super::super::RoadClass::Bad);
+        for (frame, tyre_k) in [(3_600.0, 1.4e6), (500.0, 4.0e5), (9_000.0, 3.0e6)] {
+            let m: RideModel = quarter(frame, tyre_k);
+            let lin = m.linear_model().unwrap();
+            assert!(lin.chain().is_some());
+            for v in [1.0, 12.0, 27.0] {
+                for weighted in [true, false] {
+                    let a = lin.mean_square(&g, &road, v, weighted).unwrap();
+                    let b = lin.mean_square_dense(&g, &road, v, weighted).unwrap();
+                    assert!((a / b - 1.0).abs() < 1e-13, "{a} {b}");
+                }
+            }
+            for &f in &g.f_hz {
+                let w = 2.0 * PI * f;
+                let h = lin.chain_response(&lin.chain().unwrap(), w).unwrap() * (-(w * w));
+                let d = lin.acceleration_transfer(w, 1.0).unwrap();
+                assert!((h - d).norm() <= 1e-13 * d.norm(), "{f} {h} {d}");
+            }
+        }
+    }
     use approx::assert_relative_eq;
 
     fn quarter_car(ms: f64, mu: f64, ks: f64, c: f64, kt: f64) -> LinearModel {

@@ -595,7 +595,7 @@ pub fn ride_comfort_histogram(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
