@@ -544,23 +544,22 @@ impl OptimalTable {
         let tp = fp - ip as f64;
         let r0 = iw * self.np + ip;
         let r1 = r0 + self.np;
-        let (a, b) = (&self.nodes[r0], &self.nodes[r0 + 1]);
-        let (c, d) = (&self.nodes[r1], &self.nodes[r1 + 1]);
-        let mut out = [0.0; 3];
-        for k in 0..3 {
-            let (ak, bk, ck, dk) = (a[k] as f64, b[k] as f64, c[k] as f64, d[k] as f64);
-            let x = ak + tp * (bk - ak);
-            let y = ck + tp * (dk - ck);
+        let wide = |q: &[f32; 4]| q.map(f64::from);
+        let (a, b) = (wide(&self.nodes[r0]), wide(&self.nodes[r0 + 1]));
+        let (c, d) = (wide(&self.nodes[r1]), wide(&self.nodes[r1 + 1]));
+        // All four lanes at once (the gear lane's result is unused), so the compiler can keep
+        // them in vector registers.
+        let mut out = [0.0; 4];
+        for k in 0..4 {
+            let x = a[k] + tp * (b[k] - a[k]);
+            let y = c[k] + tp * (d[k] - c[k]);
             out[k] = x + tw * (y - x);
         }
-        let near = if tw < 0.5 {
-            if tp < 0.5 { a } else { b }
-        } else if tp < 0.5 {
-            c
-        } else {
-            d
-        };
-        (out, near[3] as usize)
+        // The nearest node by index arithmetic, not branches (which side of a cell's middle a
+        // step falls on is a coin toss for the branch predictor).
+        let corner = usize::from(tw >= 0.5) * 2 + usize::from(tp >= 0.5);
+        let near = [a[3], b[3], c[3], d[3]][corner];
+        ([out[0], out[1], out[2]], near as usize)
     }
 
     /// Interpolated (fuel g/s, engine power W, load fraction) and the nearest node's gear.
@@ -578,23 +577,22 @@ impl OptimalTable {
         let tp = fp - ip as f64;
         let r0 = iw * self.np + ip;
         let r1 = r0 + self.np;
-        let (a, b) = (&self.nodes[r0], &self.nodes[r0 + 1]);
-        let (c, d) = (&self.nodes[r1], &self.nodes[r1 + 1]);
-        let mut out = [0.0; 3];
-        for k in 0..3 {
-            let (ak, bk, ck, dk) = (a[k] as f64, b[k] as f64, c[k] as f64, d[k] as f64);
-            let x = ak + tp * (bk - ak);
-            let y = ck + tp * (dk - ck);
+        let wide = |q: &[f32; 4]| q.map(f64::from);
+        let (a, b) = (wide(&self.nodes[r0]), wide(&self.nodes[r0 + 1]));
+        let (c, d) = (wide(&self.nodes[r1]), wide(&self.nodes[r1 + 1]));
+        // All four lanes at once (the gear lane's result is unused), so the compiler can keep
+        // them in vector registers.
+        let mut out = [0.0; 4];
+        for k in 0..4 {
+            let x = a[k] + tp * (b[k] - a[k]);
+            let y = c[k] + tp * (d[k] - c[k]);
             out[k] = x + tw * (y - x);
         }
-        let near = if tw < 0.5 {
-            if tp < 0.5 { a } else { b }
-        } else if tp < 0.5 {
-            c
-        } else {
-            d
-        };
-        (out, near[3] as usize)
+        // The nearest node by index arithmetic, not branches (which side of a cell's middle a
+        // step falls on is a coin toss for the branch predictor).
+        let corner = usize::from(tw >= 0.5) * 2 + usize::from(tp >= 0.5);
+        let near = [a[3], b[3], c[3], d[3]][corner];
+        ([out[0], out[1], out[2]], near as usize)
     }
 }
 

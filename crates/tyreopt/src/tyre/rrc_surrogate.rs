@@ -478,17 +478,42 @@ impl RrcSurrogate {
             return per_point(x);
         }
         let (v_lo, v_hi) = (VALIDITY_LOWER[1], VALIDITY_UPPER[1]);
-        let mut line: Vec<f64> = speeds.iter().map(|v| v.clamp(v_lo, v_hi)).collect();
-        let anchors = [
-            v_lo,
-            v_lo + EXTRAPOLATION_STEP_KMH,
-            v_hi,
-            v_hi - EXTRAPOLATION_STEP_KMH,
-        ];
-        line.extend_from_slice(&anchors);
+        // The line holds each distinct speed the answer needs once: the speeds inside the
+        // validity range, and the two anchors of an edge only if some speed lies beyond it
+        // (every point is computed independently, so sharing a value changes nothing).
+        let mut line: Vec<f64> = Vec::with_capacity(speeds.len() + 4);
+        let slot = |v: f64, line: &mut Vec<f64>| -> usize {
+            match line.iter().position(|&u| u == v) {
+                Some(k) => k,
+                None => {
+                    line.push(v);
+                    line.len() - 1
+                }
+            }
+        };
+        let at: Vec<usize> = speeds
+            .iter()
+            .map(|&v| {
+                if (v_lo..=v_hi).contains(&v) {
+                    slot(v, &mut line)
+                } else {
+                    usize::MAX
+                }
+            })
+            .collect();
+        let none = usize::MAX;
+        let (mut lo, mut lo_in, mut hi, mut hi_in) = (none, none, none, none);
+        if speeds.iter().any(|&v| v < v_lo) {
+            lo = slot(v_lo, &mut line);
+            lo_in = slot(v_lo + EXTRAPOLATION_STEP_KMH, &mut line);
+        }
+        if speeds.iter().any(|&v| v > v_hi) {
+            hi = slot(v_hi, &mut line);
+            hi_in = slot(v_hi - EXTRAPOLATION_STEP_KMH, &mut line);
+        }
         let f = self.inner.rbf.predict_axis(&x, 1, &line);
-        let m = speeds.len();
-        let (f_lo, f_lo_in, f_hi, f_hi_in) = (f[m], f[m + 1], f[m + 2], f[m + 3]);
+        let get = |k: usize| if k == none { f64::NAN } else { f[k] };
+        let (f_lo, f_lo_in, f_hi, f_hi_in) = (get(lo), get(lo_in), get(hi), get(hi_in));
         Ok(speeds
             .iter()
             .enumerate()
@@ -507,7 +532,7 @@ impl RrcSurrogate {
                     }
                 } else {
                     RrcEval {
-                        rrc: f[i],
+                        rrc: f[at[i]],
                         region: Region::Inside,
                     }
                 }
