@@ -991,7 +991,7 @@ fn simulate_general<R: Recorder>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{Scenario, compile, default_missions, default_tyres};
+    use crate::scenario::{Scenario, default_missions, default_tyres};
 
     /// The fast path must reproduce the general loop bit for bit, on every default mission, for
     /// each default tyre, a mixed fitment, a constant speed and a doubled road height.
@@ -1004,7 +1004,7 @@ mod tests {
             for t in &tyres {
                 let mut s = base.clone();
                 s.mission = m.clone();
-                s.fitment = crate::Fitment::same(t.clone());
+                s.fitment = crate::FitmentSpec::same(t.clone());
                 cases.push(s);
             }
         }
@@ -1018,14 +1018,16 @@ mod tests {
         hilly.mission.road_height_scale = 2.0;
         cases.push(hilly);
         for s in &cases {
-            let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-            let (_, _, prep) = c.prepare(&s.fitment).unwrap();
-            let table = c.table.as_deref();
+            let i = s.load().unwrap();
+            let c = i.compile().unwrap();
+            let p = c.prepare(&i.fitment).unwrap();
+            let prep = p.drive();
+            let dl = &c.tables().driveline;
+            let table = c.tables().optimal.as_ref();
             assert!(table.is_some());
-            assert!(prep.front.speed_terms.on_grid(c.cycle.speed_grid));
-            let fast = simulate(&c.cycle, &c.vehicle, &c.driveline, table, &prep, &mut ());
-            let general =
-                simulate_general(&c.cycle, &c.vehicle, &c.driveline, table, &prep, &mut ());
+            assert!(prep.front.speed_terms.on_grid(c.cycle().speed_grid));
+            let fast = simulate(c.cycle(), c.vehicle(), dl, table, prep, &mut ());
+            let general = simulate_general(c.cycle(), c.vehicle(), dl, table, prep, &mut ());
             assert_eq!(fast, general, "{}", s.mission.name);
         }
     }

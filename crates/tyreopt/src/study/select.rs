@@ -302,7 +302,7 @@ mod tests {
         let c = default_catalogue().unwrap();
         assert!(c.len() >= 36, "{}", c.len());
         for t in &c {
-            let g = t.geometry("t").unwrap();
+            let g = t.geometry().unwrap();
             assert!((245.0..=385.0).contains(&g.width_mm), "{}", t.name);
             assert!((12.0..=22.0).contains(&t.tread_depth_mm), "{}", t.name);
             assert!((700.0..=900.0).contains(&t.pressure_kpa), "{}", t.name);
@@ -313,7 +313,7 @@ mod tests {
         for rim in [17.5, 19.5, 22.5] {
             assert!(
                 c.iter()
-                    .any(|t| t.geometry("t").unwrap().rim_diameter_in == rim)
+                    .any(|t| t.geometry().unwrap().rim_diameter_in == rim)
             );
         }
     }
@@ -323,7 +323,7 @@ mod tests {
         let head = "# comment\nname,size,pressure_kpa,tread_depth_mm,price,declared_rrc_kg_per_t\n";
         let ok = format!("{head}A,315/70 R22.5,800,15,2800,6.0\n");
         let t = read_catalogue(&ok, "c.csv").unwrap();
-        assert_eq!(t[0].geometry("t").unwrap().diameter_mm, 1012.5);
+        assert_eq!(t[0].geometry().unwrap().diameter_mm, 1012.5);
         let bad_num =
             format!("{head}A,315/70 R22.5,800,15,2800,6.0\nB,315/70 R22.5,eight,15,2800,6\n");
         let e = read_catalogue(&bad_num, "c.csv").unwrap_err().to_string();
@@ -352,6 +352,6 @@ mod tests {
         // Geometry columns instead of a size.
         let geo = "name,pressure_kpa,tread_depth_mm,price,diameter_mm,width_mm,rim_diameter_in\nG,800,15,2800,1000,300,22.5\n";
         let t = read_catalogue(geo, "g.csv").unwrap();
-        assert_eq!(t[0].geometry("t").unwrap().width_mm, 300.0);
+        assert_eq!(t[0].geometry().unwrap().width_mm, 300.0);
     }
 }
