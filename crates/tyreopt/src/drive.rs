@@ -890,6 +890,9 @@ fn simulate_general<R: Recorder>(
         let w_wheel = v / (r_drive * (1.0 - s_x));
         let t_wheel = f_wheel * r_drive;
         let g_prev = gear;
+        // The gear written to a trace; shifts are counted on `gear`, so a traced run reports
+        // exactly what an untraced one does.
+        let mut gear_shown = usize::MAX;
         let (fuel_rate, p_eng, frac, n_eng, t_eng, fl) = match table {
             Some(tab) if tab.covers(w_wheel, t_wheel * w_wheel) => {
                 let ([f, p, fr], g) = tab.at(w_wheel, t_wheel * w_wheel);
@@ -897,8 +900,8 @@ fn simulate_general<R: Recorder>(
                 if R::ACTIVE {
                     // the nearest node's gear, kept within this wheel speed's range
                     let (lo, hi) = dl.gear_range(w_wheel);
-                    gear = g.clamp(lo, hi);
-                    let n = radps_to_rpm(w_wheel * dl.total_ratio[gear]).max(idle);
+                    gear_shown = g.clamp(lo, hi);
+                    let n = radps_to_rpm(w_wheel * dl.total_ratio[gear_shown]).max(idle);
                     let w = crate::units::rpm_to_radps(n);
                     (f, p, fr, n, p / w, eng.full_load_nm(n))
                 } else {
@@ -964,7 +967,11 @@ fn simulate_general<R: Recorder>(
             speed_kmh: v * 3.6,
             accel_mps2: cyc.accel_mps2[i],
             grade_pct: sa / ca * 100.0,
-            gear: gear + 1,
+            gear: if gear_shown == usize::MAX {
+                gear + 1
+            } else {
+                gear_shown + 1
+            },
             engine_rpm: n_eng,
             engine_torque_nm: t_eng,
             full_load_nm: fl,

@@ -4,20 +4,27 @@
 use tyreopt::drive::Step;
 use tyreopt::tyre::RrcChoice;
 use tyreopt::units::G;
-use tyreopt::{Compiled, Fitment, Report, Scenario, compile};
+use tyreopt::{Compiled, Fitment, Inputs, Report, Scenario, TyreSpec};
 
 fn base() -> Scenario {
     Scenario::default_scenario().unwrap()
 }
 
 fn run(s: &Scenario) -> (Compiled, Report, Vec<Step>) {
-    let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-    run_c(s, c)
+    let (i, c) = load(s);
+    run_c(&i.fitment, c)
 }
 
-fn run_c(s: &Scenario, c: Compiled) -> (Compiled, Report, Vec<Step>) {
+/// Load and compile a scenario.
+fn load(s: &Scenario) -> (Inputs, Compiled) {
+    let i = s.load().unwrap();
+    let c = i.compile().unwrap();
+    (i, c)
+}
+
+fn run_c(fit: &Fitment, c: Compiled) -> (Compiled, Report, Vec<Step>) {
     let mut steps = Vec::new();
-    let r = c.evaluate_with(&s.fitment, &mut steps).unwrap();
+    let r = c.evaluate_with(fit, &mut steps).unwrap();
     (c, r, steps)
 }
 
@@ -31,9 +38,9 @@ fn whole_run_energy_balance_and_independent_identities() {
         let mut s = base();
         s.mission.road = road.into();
         // the direct gear choice, so per-step bounds see no table interpolation
-        let mut c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-        c.engine_mode = tyreopt::drive::EngineMode::Direct;
-        let (c, r, steps) = run_c(&s, c);
+        let (i, c) = load(&s);
+        let c = c.with_engine_mode(tyreopt::drive::EngineMode::Direct);
+        let (c, r, steps) = run_c(&i.fitment, c);
         let e = &r.energy_kwh;
         assert!(
             rel(e.engine_positive, e.demand_sum()) < 1e-6,
@@ -42,17 +49,17 @@ fn whole_run_energy_balance_and_independent_identities() {
             e.demand_sum()
         );
         // Grade work equals m·g·Δh of the resampled road (independent of the loop).
-        let mgh = c.loads.mass_kg * G * c.cycle.altitude_change_m / 3.6e6;
+        let mgh = c.loads().mass_kg * G * c.cycle().altitude_change_m / 3.6e6;
         assert!(
             (e.grade - mgh).abs() < 1e-6 * e.engine_positive,
             "{road}: grade {} vs mgh {mgh}",
             e.grade
         );
         // Inertia is the change of kinetic energy: the cycles start and end at rest.
-        let v0 = c.cycle.v_node_mps[0];
-        let v1 = *c.cycle.v_node_mps.last().unwrap();
-        let prep = c.prepare(&s.fitment).unwrap().2;
-        let dke = 0.5 * prep.effective_mass_kg * (v1 * v1 - v0 * v0) / 3.6e6;
+        let v0 = c.cycle().v_node_mps[0];
+        let v1 = *c.cycle().v_node_mps.last().unwrap();
+        let prep = c.prepare(&i.fitment).unwrap();
+        let dke = 0.5 * prep.drive().effective_mass_kg * (v1 * v1 - v0 * v0) / 3.6e6;
         assert!(
             (e.inertia - dke).abs() < 1e-6 * e.engine_positive,
             "{road}: inertia {} vs ΔKE {dke}",
@@ -61,10 +68,10 @@ fn whole_run_energy_balance_and_independent_identities() {
         // Air work recomputed from the cycle: ½ρCdA·Σ mean(v²)·ds.
         let k = 0.5 * s.mission.air_density_kg_m3 * s.truck.cd_a_m2;
         let air: f64 = c
-            .cycle
+            .cycle()
             .v2_mean
             .iter()
-            .zip(&c.cycle.ds_m)
+            .zip(&c.cycle().ds_m)
             .map(|(v2, ds)| k * v2 * ds)
             .sum::<f64>()
             / 3.6e6;
@@ -108,11 +115,11 @@ fn whole_run_energy_balance_and_independent_identities() {
 #[test]
 fn trace_distance_time_consistency_and_full_load() {
     let (c, r, steps) = run(&base());
-    assert_eq!(steps.len(), c.cycle.len());
+    assert_eq!(steps.len(), c.cycle().len());
     let mut t = 0.0;
     let mut d = 0.0;
     for (i, st) in steps.iter().enumerate() {
-        let dt = st.time_s - t - c.cycle.stop_s[i];
+        let dt = st.time_s - t - c.cycle().stop_s[i];
         assert!(dt > 0.0);
         d += st.speed_kmh / 3.6 * dt;
         t = st.time_s;
@@ -132,7 +139,7 @@ fn trace_distance_time_consistency_and_full_load() {
         r.distance_km * 1000.0
     );
     // the trace clock includes stops, so it ends at the duration less the last node's stop
-    let last_stop = *c.cycle.stop_s.last().unwrap();
+    let last_stop = *c.cycle().stop_s.last().unwrap();
     assert!(rel(t + last_stop, r.duration_s) < 1e-12);
     assert!(
         (r.distance_km - 100.185).abs() < 0.01,
@@ -177,7 +184,7 @@ fn fuel_rises_with_payload_cda_rrc_and_road_height() {
     let mut s = b.clone();
     s.options.rrc_model = RrcChoice::Declared;
     let d1 = fuel(&s);
-    s.fitment = Fitment::same(tyreopt::Tyre {
+    s.fitment = tyreopt::FitmentSpec::same(TyreSpec {
         declared_rrc_kg_per_t: Some(8.0),
         ..s.fitment.front.clone()
     });
@@ -245,10 +252,10 @@ fn tabulated_engine_matches_direct_choice() {
         let mut s = base();
         s.mission.road = road.into();
         s.mission.road_height_scale = h;
-        let mut c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-        let tab = c.evaluate(&s.fitment).unwrap();
-        c.engine_mode = tyreopt::drive::EngineMode::Direct;
-        let dir = c.evaluate(&s.fitment).unwrap();
+        let (i, c) = load(&s);
+        let tab = c.evaluate(&i.fitment).unwrap();
+        let c = c.with_engine_mode(tyreopt::drive::EngineMode::Direct);
+        let dir = c.evaluate(&i.fitment).unwrap();
         let d = rel(tab.fuel.l_per_100km, dir.fuel.l_per_100km);
         assert!(
             d < 0.003,
@@ -268,14 +275,25 @@ fn tabulated_engine_matches_direct_choice() {
 
 #[test]
 fn rrc_speed_table_error_is_bounded_against_the_surrogate() {
+    use tyreopt::tyre::TyreRrc;
     use tyreopt::tyre::rrc_surrogate::{OutsidePolicy, RrcInputs};
     let s = base();
-    let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
-    let sur = c.surrogate.clone().unwrap();
-    for tyre in tyreopt::scenario::default_tyres().unwrap() {
-        let a = c.prepare_axle(&tyre, "t", c.loads.front_n, 2).unwrap();
+    let (i, c) = load(&s);
+    for spec in tyreopt::scenario::default_tyres().unwrap() {
+        let tyre = i.tyre(spec).unwrap();
+        let sur = match tyre.rrc() {
+            TyreRrc::Surrogate { surrogate, .. } => surrogate.clone(),
+            TyreRrc::Declared { .. } => panic!("the default run uses the surrogate"),
+        };
+        let g = *tyre.geometry();
+        let fit = Fitment::same(tyre.clone());
+        let p = c.prepare(&fit).unwrap();
+        let a = p.front();
+        assert_eq!(a.n_tyres, c.truck().tyres_front);
+        assert!(rel(a.load_per_tyre_n, c.loads().front_n / f64::from(a.n_tyres)) < 1e-12);
+        let table = &p.drive().front.rrc;
         let mut worst = 0.0f64;
-        let v_max = c.cycle.v_node_mps.iter().cloned().fold(0.0, f64::max);
+        let v_max = c.cycle().v_node_mps.iter().cloned().fold(0.0, f64::max);
         for k in 0..=1000 {
             let v = k as f64 * v_max / 1000.0; // the speeds the drive visits
             let direct = sur
@@ -284,15 +302,15 @@ fn rrc_speed_table_error_is_bounded_against_the_surrogate() {
                         load_per_tyre_n: a.load_per_tyre_n,
                         speed_kmh: v * 3.6,
                         pressure_kpa: tyre.pressure_kpa,
-                        diameter_mm: a.geometry.diameter_mm,
-                        width_mm: a.geometry.width_mm,
-                        groove_mm: a.geometry.groove_mm,
+                        diameter_mm: g.diameter_mm,
+                        width_mm: g.width_mm,
+                        groove_mm: g.groove_mm,
                     },
                     OutsidePolicy::Error,
                 )
                 .unwrap()
                 .rrc;
-            worst = worst.max(rel(a.rrc.at(v), direct));
+            worst = worst.max(rel(table.at(v), direct));
         }
         // documented bound: the 0.5 m/s table adds < 0.1 % to RRC
         assert!(
@@ -312,11 +330,11 @@ fn merging_cruise_cells_moves_fuel_and_wear_by_less_than_0_2_percent() {
         s.mission.driver.max_merged_step_m = 0.0;
         let (c0, fine, _) = run(&s);
         assert!(
-            c.cycle.len() * 2 < c0.cycle.len(),
+            c.cycle().len() * 2 < c0.cycle().len(),
             "merging should cut the steps"
         );
-        assert!((c.cycle.distance_m - c0.cycle.distance_m).abs() < 1e-6);
-        assert!((c.cycle.altitude_change_m - c0.cycle.altitude_change_m).abs() < 1e-9);
+        assert!((c.cycle().distance_m - c0.cycle().distance_m).abs() < 1e-6);
+        assert!((c.cycle().altitude_change_m - c0.cycle().altitude_change_m).abs() < 1e-9);
         assert!(
             rel(merged.fuel.l_per_100km, fine.fuel.l_per_100km) < 0.002,
             "{road}"
@@ -332,11 +350,11 @@ fn default_tyres_differ_in_fuel_through_their_rrc() {
     // Same truck, mission and speed trace: fuel orders like the tyres' mean RRC, and the energy
     // difference is (to first order) the rolling-resistance work difference.
     let s = base();
-    let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
+    let (i, c) = load(&s);
     let mut rs: Vec<Report> = tyreopt::scenario::default_tyres()
         .unwrap()
         .into_iter()
-        .map(|t| c.evaluate(&Fitment::same(t)).unwrap())
+        .map(|t| c.evaluate(&i.same(t).unwrap()).unwrap())
         .collect();
     rs.sort_by(|a, b| a.fuel.l_per_100km.total_cmp(&b.fuel.l_per_100km));
     for w in rs.windows(2) {
@@ -365,11 +383,11 @@ fn default_tyres_differ_in_fuel_through_their_rrc() {
 
 #[test]
 fn wear_calibration_hits_its_target_within_a_tenth_of_a_percent() {
-    use tyreopt::evaluate::Axle;
+    use tyreopt::model::Axle;
     let s = base();
-    let c = compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap();
+    let (i, c) = load(&s);
     for (axle, target) in [(Axle::Front, 150_000.0), (Axle::Rear, 300_000.0)] {
-        let (fit, cal) = c.calibrate_wear(&s.fitment, axle, target).unwrap();
+        let (fit, cal) = c.calibrate_wear(&i.fitment, axle, target).unwrap();
         assert!(
             rel(cal.life_km, target) < 1e-3,
             "{axle:?}: {} km",
@@ -389,7 +407,7 @@ fn wear_calibration_hits_its_target_within_a_tenth_of_a_percent() {
         };
         assert!(rel(usable / rate * 100.0, life) < 1e-9);
     }
-    assert!(c.calibrate_wear(&s.fitment, Axle::Front, -1.0).is_err());
+    assert!(c.calibrate_wear(&i.fitment, Axle::Front, -1.0).is_err());
 }
 
 #[test]
@@ -397,7 +415,7 @@ fn mg_per_stroke_map_gives_the_same_fuel_as_the_g_per_h_map() {
     // Write the default VECTO map (g/h) as a per-cylinder mg/stroke CSV by inverting eq 24
     // (fuel mg/s = cylinders/2 · A · n/60), point the truck at it: same fuel.
     let s = base();
-    let bytes = tyreopt::scenario::embedded("vecto-12.7l.vmap").unwrap();
+    let bytes = tyreopt::formats::embedded::embedded("vecto-12.7l.vmap").unwrap();
     let map = tyreopt::formats::parse_vmap(bytes, "vmap").unwrap();
     let cyl = s.truck.engine.cylinders as f64;
     let mut csv = String::from("speed_rpm,torque_nm,fuel_mg_per_stroke\n");
@@ -445,7 +463,9 @@ fn acceleration_limits_must_allow_driving_off() {
         "v [km/h],acc [m/s2],dec [m/s2]\n0,0,-1\n10,1,-1\n100,0.5,-0.5\n",
     )
     .unwrap();
-    let e = tyreopt::scenario::load_accel_limits(p.to_str().unwrap()).unwrap_err();
+    let e = tyreopt::formats::load::Loader::new()
+        .accel_limits(p.to_str().unwrap())
+        .unwrap_err();
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(e.is_input_error());
     assert!(e.to_string().contains("zero.vacc"), "{e}");

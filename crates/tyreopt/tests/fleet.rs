@@ -1,33 +1,45 @@
 //! Fleet study: per-mission bests agree with `select` on each mission, the one-tyre-for-all
 //! choice can never beat choosing per mission, weights act as stated, and bad weights are errors.
 
-use tyreopt::scenario::{Options, compile, default_missions, default_truck, default_tyres};
+use tyreopt::compile;
+use tyreopt::formats::load::Loader;
+use tyreopt::scenario::{Options, default_missions, default_truck};
 use tyreopt::study::{fleet, select};
+use tyreopt::tyre::RrcSetup;
 
-fn setup() -> (tyreopt::Truck, Vec<tyreopt::Mission>, Vec<tyreopt::Tyre>) {
-    let truck = default_truck().unwrap();
+fn setup() -> (
+    tyreopt::Truck,
+    Vec<tyreopt::Mission>,
+    Vec<tyreopt::TyreSpec>,
+    RrcSetup,
+) {
+    let loader = Loader::new();
+    let truck = loader.truck(&default_truck().unwrap()).unwrap();
     let mut base = default_missions().unwrap()[0].clone();
     base.driver.step_m = 50.0; // cheap in debug; fuel moves < 0.1 % (drive tests)
-    let missions: Vec<_> = fleet::demo_missions(&base).into_iter().step_by(2).collect();
+    let missions: Vec<_> = fleet::demo_missions(&base)
+        .into_iter()
+        .step_by(2)
+        .map(|m| loader.mission(&m).unwrap())
+        .collect();
     let tyres: Vec<_> = select::default_catalogue()
         .unwrap()
         .into_iter()
         .filter(|t| t.size.as_deref().is_some_and(|s| s.ends_with("22.5")))
         .take(12)
         .collect();
-    (truck, missions, tyres)
+    let rrc = loader.rrc_setup(&Options::default()).unwrap();
+    (truck, missions, tyres, rrc)
 }
 
 #[test]
 fn fleet_bests_match_select_and_one_tyre_never_beats_per_mission() {
-    let (truck, missions, tyres) = setup();
-    let reference = &default_tyres().unwrap()[0];
-    let o = Options::default();
-    let r = fleet::run(&truck, &missions, None, &tyres, reference, &o).unwrap();
+    let (truck, missions, tyres, rrc) = setup();
+    let r = fleet::run(&truck, &missions, None, &tyres, &rrc).unwrap();
     assert_eq!(r.missions.len(), missions.len());
     for (m, mb) in missions.iter().zip(&r.missions) {
-        let c = compile(&truck, m, reference, &o).unwrap();
-        let ranked = select::rank(&c, &tyres, false).unwrap();
+        let c = compile(&truck, m).unwrap();
+        let ranked = select::rank(&c, &rrc, &tyres, false).unwrap();
         assert_eq!(mb.best.as_deref(), Some(ranked[0].name.as_str()));
         assert_eq!(mb.best_total_per_100km, ranked[0].total_per_100km());
         // the fleet tyre on this mission costs at least the mission's best
@@ -52,18 +64,16 @@ fn fleet_bests_match_select_and_one_tyre_never_beats_per_mission() {
     // a weight on one mission pulls the weighted mean towards that mission's cost
     let mut w = vec![1.0; missions.len()];
     w[0] = 1000.0;
-    let rw = fleet::run(&truck, &missions, Some(&w), &tyres, reference, &o).unwrap();
+    let rw = fleet::run(&truck, &missions, Some(&w), &tyres, &rrc).unwrap();
     let m0 = rw.missions[0].fleet_tyre_total_per_100km.unwrap();
     assert!((rw.fleet_tyre_total_per_100km.unwrap() - m0).abs() < 0.05 * m0);
 }
 
 #[test]
 fn bad_weights_are_errors() {
-    let (truck, missions, tyres) = setup();
-    let reference = &default_tyres().unwrap()[0];
-    let o = Options::default();
-    assert!(fleet::run(&truck, &missions, Some(&[1.0]), &tyres, reference, &o).is_err());
+    let (truck, missions, tyres, rrc) = setup();
+    assert!(fleet::run(&truck, &missions, Some(&[1.0]), &tyres, &rrc).is_err());
     let w = vec![-1.0; missions.len()];
-    assert!(fleet::run(&truck, &missions, Some(&w), &tyres, reference, &o).is_err());
-    assert!(fleet::run(&truck, &[], None, &tyres, reference, &o).is_err());
+    assert!(fleet::run(&truck, &missions, Some(&w), &tyres, &rrc).is_err());
+    assert!(fleet::run(&truck, &[], None, &tyres, &rrc).is_err());
 }

@@ -230,7 +230,9 @@ fn vehicle_40t_and_class5_match_source_md() {
     );
     // The wheel string feeds the tyre-size parser: 315/70 R22.5 → 1012.5 mm.
     assert_eq!(
-        formats::parse_tyre_size(&f.wheels).unwrap().diameter_mm,
+        tyreopt::tyre::parse_tyre_size(&f.wheels)
+            .unwrap()
+            .diameter_mm,
         1012.5
     );
 

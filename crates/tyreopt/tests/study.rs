@@ -9,7 +9,7 @@ use tyreopt::study::optimize::{self, Design, DesignBounds, Objective, OptimizeSe
 use tyreopt::study::select::{self, Ranked};
 use tyreopt::study::sweep::{self, SweepParam};
 use tyreopt::study::validate::{self, Trend, Validation, ValidationSettings};
-use tyreopt::{Compiled, Fitment, Report, Scenario, compile, evaluate};
+use tyreopt::{Compiled, Fitment, Inputs, Report, Scenario, evaluate};
 
 /// The default scenario on a coarse grid (200 m steps) so that debug tests stay fast.
 fn coarse() -> Scenario {
@@ -18,8 +18,12 @@ fn coarse() -> Scenario {
     s
 }
 
-fn compiled(s: &Scenario) -> Compiled {
-    compile(&s.truck, &s.mission, &s.fitment.rear, &s.options).unwrap()
+/// Load and compile a scenario: its validated inputs (fitment, RRC setup) and the compiled
+/// (truck, mission).
+fn compiled(s: &Scenario) -> (Inputs, Compiled) {
+    let i = s.load().unwrap();
+    let c = i.compile().unwrap();
+    (i, c)
 }
 
 fn pool(n: usize) -> rayon::ThreadPool {
@@ -118,14 +122,14 @@ fn markers_are_the_tyres_own_values() {
     let base = coarse();
     let tyres = tyreopt::scenario::default_tyres().unwrap();
     let m = sweep::markers(&base, &SweepParam::Diameter, &tyres).unwrap();
-    let c = compiled(&base);
+    let (i, c) = compiled(&base);
     for (mk, t) in m.iter().zip(&tyres) {
         // D = rim·25.4 + 2·W·aspect from the size string (ETRTO): independent arithmetic.
         let s = t.size.as_deref().unwrap();
         let w: f64 = s[..3].parse().unwrap();
         let a: f64 = s[4..6].parse().unwrap();
         assert!((mk.value - (22.5 * 25.4 + 2.0 * w * a / 100.0)).abs() < 1e-9);
-        assert_eq!(mk.report, c.evaluate(&Fitment::same(t.clone())).unwrap());
+        assert_eq!(mk.report, c.evaluate(&i.same(t.clone()).unwrap()).unwrap());
     }
     assert!(sweep::markers(&base, &SweepParam::Speed, &tyres).is_err());
 }
@@ -141,16 +145,16 @@ fn results_identical_across_thread_counts() {
     let p1 = pool(1).install(|| sweep::run(&base, &SweepParam::Payload, &w).unwrap());
     let p2 = pool(2).install(|| sweep::run(&base, &SweepParam::Payload, &w).unwrap());
     assert_eq!(p1, p2);
-    let c = compiled(&base);
+    let (i, c) = compiled(&base);
     let cat = select::default_catalogue().unwrap();
-    let r1 = pool(1).install(|| select::rank(&c, &cat, false).unwrap());
-    let r2 = pool(2).install(|| select::rank(&c, &cat, false).unwrap());
+    let r1 = pool(1).install(|| select::rank(&c, &i.rrc, &cat, false).unwrap());
+    let r2 = pool(2).install(|| select::rank(&c, &i.rrc, &cat, false).unwrap());
     assert_eq!(r1, r2);
     let mut st = OptimizeSettings::for_base(&base.fitment.front).unwrap();
     st.starts = 3;
     st.max_evals_per_start = 30;
-    let o1 = pool(1).install(|| optimize::optimize(&c, &base.fitment.front, &st).unwrap());
-    let o2 = pool(2).install(|| optimize::optimize(&c, &base.fitment.front, &st).unwrap());
+    let o1 = pool(1).install(|| optimize::optimize(&c, &i.fitment.front, &st).unwrap());
+    let o2 = pool(2).install(|| optimize::optimize(&c, &i.fitment.front, &st).unwrap());
     assert_eq!(o1, o2);
 }
 
@@ -183,9 +187,9 @@ fn check_order(list: &[Ranked]) {
 #[test]
 fn select_ranks_by_reported_cost_and_flags_out_of_region_tyres() {
     let base = coarse();
-    let c = compiled(&base);
+    let (i, c) = compiled(&base);
     let cat = select::default_catalogue().unwrap();
-    let r = select::rank(&c, &cat, false).unwrap();
+    let r = select::rank(&c, &i.rrc, &cat, false).unwrap();
     assert_eq!(r.len(), cat.len());
     check_order(&r);
     // Every ranked report is the tyre's own evaluation (same tyre on both axles).
@@ -193,7 +197,7 @@ fn select_ranks_by_reported_cost_and_flags_out_of_region_tyres() {
         let t = &cat[x.front_index];
         assert_eq!(
             x.report.as_ref().unwrap(),
-            &c.evaluate(&Fitment::same(t.clone())).unwrap()
+            &c.evaluate(&i.same(t.clone()).unwrap()).unwrap()
         );
     }
     // 17.5" sizes are below the surrogate's 917 mm: not evaluable, with the reason, ranked last.
@@ -208,8 +212,8 @@ fn select_ranks_by_reported_cost_and_flags_out_of_region_tyres() {
     }
     // Pairs: n² fitments; the diagonal equals the single ranking.
     let three = tyreopt::scenario::default_tyres().unwrap();
-    let singles = select::rank(&c, &three, false).unwrap();
-    let pairs = select::rank(&c, &three, true).unwrap();
+    let singles = select::rank(&c, &i.rrc, &three, false).unwrap();
+    let pairs = select::rank(&c, &i.rrc, &three, true).unwrap();
     assert_eq!(pairs.len(), 9);
     check_order(&pairs);
     for s in &singles {
@@ -219,7 +223,7 @@ fn select_ranks_by_reported_cost_and_flags_out_of_region_tyres() {
             .unwrap();
         assert_eq!(p.report, s.report);
     }
-    assert!(select::rank(&c, &[], false).is_err());
+    assert!(select::rank(&c, &i.rrc, &[], false).is_err());
 }
 
 proptest! {
@@ -232,7 +236,7 @@ proptest! {
         let mut list: Vec<Ranked> = items.iter().enumerate().map(|(i, (kind, cost))| {
             let mut r = base.clone();
             r.feasible = *kind == 1;
-            r.cost.total_per_100km = f64::from(*cost);
+            r.cost.breakdown.total_per_100km = f64::from(*cost);
             Ranked {
                 rank: 0,
                 front_index: i,
@@ -261,9 +265,9 @@ fn optimizer_lands_on_an_active_constraint_of_the_real_model() {
     // a "ride" margin of (700 − p)/1000, i.e. pressure at most 700 kPa. The optimum must sit on
     // p = 700 kPa (cost-optimal pressure is the upper bound 1137.6 kPa without it).
     let s = coarse();
-    let c = compiled(&s);
+    let (i, c) = compiled(&s);
     let st = optimizer_settings(3);
-    let base = s.fitment.front.clone();
+    let base = i.fitment.front.clone();
     let eval = |d: &Design| -> tyreopt::Result<Outcome> {
         let t = optimize::design_tyre(&base, d, &st.price)?;
         let r = c.evaluate(&Fitment::same(t))?;
@@ -292,10 +296,10 @@ fn optimizer_lands_on_an_active_constraint_of_the_real_model() {
 #[test]
 fn optimize_reports_the_reevaluated_design_inside_the_bounds() {
     let s = coarse();
-    let c = compiled(&s);
+    let (i, c) = compiled(&s);
     let st = optimizer_settings(2);
-    let o = optimize::optimize(&c, &s.fitment.front, &st).unwrap();
-    let again = c.evaluate(&Fitment::same(o.tyre.clone())).unwrap();
+    let o = optimize::optimize(&c, &i.fitment.front, &st).unwrap();
+    let again = c.evaluate(&i.same(o.tyre.clone()).unwrap()).unwrap();
     assert_eq!(o.report, again);
     assert_eq!(o.total_per_100km, again.cost.total_per_100km);
     let m = [
@@ -313,14 +317,14 @@ fn optimize_reports_the_reevaluated_design_inside_the_bounds() {
     assert!(o.evaluations > 2 && o.evaluations <= 2 * 80 + 2);
     // The optimum is no worse than the base tyre's best catalogue competitors at its own
     // evaluations: it beats the base tyre re-expressed as a design.
-    let g = s.fitment.front.geometry("t").unwrap();
+    let g = s.fitment.front.geometry().unwrap();
     let base_design = Design {
         pressure_kpa: s.fitment.front.pressure_kpa,
         diameter_mm: g.diameter_mm,
         width_mm: g.width_mm,
         groove_mm: s.fitment.front.tread_depth_mm,
     };
-    let bt = optimize::design_tyre(&s.fitment.front, &base_design, &st.price).unwrap();
+    let bt = optimize::design_tyre(&i.fitment.front, &base_design, &st.price).unwrap();
     let br = c.evaluate(&Fitment::same(bt)).unwrap();
     if br.feasible {
         assert!(o.total_per_100km <= br.cost.total_per_100km + 1e-9);
@@ -332,8 +336,8 @@ fn optimize_never_calls_an_infeasible_design_feasible() {
     // An impossible startability requirement: nothing is feasible.
     let mut s = coarse();
     s.mission.requirements.startability_grade_pct = 99.0;
-    let c = compiled(&s);
-    let o = optimize::optimize(&c, &s.fitment.front, &optimizer_settings(2)).unwrap();
+    let (i, c) = compiled(&s);
+    let o = optimize::optimize(&c, &i.fitment.front, &optimizer_settings(2)).unwrap();
     assert!(!o.feasible);
     assert!(!o.report.feasible || o.report.constraints.startability.margin_pct < 0.0);
 }
@@ -344,14 +348,14 @@ fn tightened_handling_band_becomes_active() {
     // per tyre at the load), so the unconstrained cost optimum sits at some k_us; capping the
     // band just below it must make handling active and cost no less.
     let s = coarse();
-    let c = compiled(&s);
+    let (i, c) = compiled(&s);
     let st = optimizer_settings(3);
-    let free = optimize::optimize(&c, &s.fitment.front, &st).unwrap();
+    let free = optimize::optimize(&c, &i.fitment.front, &st).unwrap();
     let kus = free.report.constraints.handling.k_us_deg_per_g;
     let mut t = s.clone();
     t.mission.requirements.handling_max_deg_per_g = kus * 0.95;
-    let ct = compiled(&t);
-    let o = optimize::optimize(&ct, &s.fitment.front, &st).unwrap();
+    let (_, ct) = compiled(&t);
+    let o = optimize::optimize(&ct, &i.fitment.front, &st).unwrap();
     assert!(o.feasible);
     assert!(
         o.active_constraints.iter().any(|a| a == "handling"),

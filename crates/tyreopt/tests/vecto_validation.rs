@@ -37,7 +37,7 @@ use std::path::{Path, PathBuf};
 use tyreopt::formats::vecto_vehicle::*;
 use tyreopt::tyre::RrcChoice;
 use tyreopt::units::G;
-use tyreopt::{Error, Mission, Options, Report, compile};
+use tyreopt::{Compiled, Error, Inputs, MissionSpec, Options, Report, Scenario};
 
 fn c5(f: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -130,7 +130,7 @@ fn load(payload_kg: f64, crosswind: CrossWind) -> VectoVehicle {
     .unwrap()
 }
 
-fn mission(payload_kg: f64, step_m: f64) -> Mission {
+fn mission(payload_kg: f64, step_m: f64) -> MissionSpec {
     let mut m = vecto_mission("LongHaul (VECTO)", "embedded:longhaul", payload_kg).unwrap();
     m.economics.fuel_density_kg_per_l = VSUM_DENSITY_KG_PER_L;
     m.driver.step_m = step_m;
@@ -144,21 +144,35 @@ fn declared() -> Options {
     }
 }
 
+/// Load the VECTO vehicle on mission `m` under the declared-RRC model and compile it (the
+/// driver plans with the truck's wheel, which `load_vecto_vehicle` sets to the drive tyre's).
+fn compiled(v: &VectoVehicle, m: &MissionSpec) -> (Inputs, Compiled) {
+    let s = Scenario {
+        truck: v.truck.clone(),
+        fitment: v.fitment.clone(),
+        mission: m.clone(),
+        options: declared(),
+    };
+    let i = s.load().unwrap();
+    let c = i.compile().unwrap();
+    (i, c)
+}
+
 /// Run the Class 5 at `payload_kg` with the cycle-weighted cross-wind CdA; returns the report
 /// and the CdA used.
 fn run(payload_kg: f64, step_m: f64) -> (Report, f64) {
     let m = mission(payload_kg, step_m);
     let v0 = load(payload_kg, CrossWind::None);
-    let c0 = compile(&v0.truck, &m, &v0.fitment.rear, &declared()).unwrap();
+    let (_, c0) = compiled(&v0, &m);
     let cda = cycle_weighted_crosswind_cda_m2(
-        &c0.cycle,
+        c0.cycle(),
         v0.declared_cd_a_m2,
         &CROSSWIND_TRACTOR_SEMITRAILER,
     )
     .unwrap();
     let v = load(payload_kg, CrossWind::Effective { cd_a_m2: cda });
-    let c = compile(&v.truck, &m, &v.fitment.rear, &declared()).unwrap();
-    (c.evaluate(&v.fitment).unwrap(), cda)
+    let (i, c) = compiled(&v, &m);
+    (c.evaluate(&i.fitment).unwrap(), cda)
 }
 
 fn rel(ours: f64, theirs: f64) -> f64 {
@@ -552,10 +566,10 @@ fn e_air_gap_is_the_crosswind_correction() {
     let r = vsum_rows()[1];
     let m = mission(r.loading_kg, 10.0);
     let v = load(r.loading_kg, CrossWind::None);
-    let c = compile(&v.truck, &m, &v.fitment.rear, &declared()).unwrap();
-    let rep = c.evaluate(&v.fitment).unwrap();
+    let (i, c) = compiled(&v, &m);
+    let rep = c.evaluate(&i.fitment).unwrap();
     let cda =
-        cycle_weighted_crosswind_cda_m2(&c.cycle, 5.3, &CROSSWIND_TRACTOR_SEMITRAILER).unwrap();
+        cycle_weighted_crosswind_cda_m2(c.cycle(), 5.3, &CROSSWIND_TRACTOR_SEMITRAILER).unwrap();
     eprintln!(
         "E_air declared CdA {:.2} kWh, VECTO {:.2}; effective CdA {cda:.3}",
         rep.energy_kwh.air, r.e_air

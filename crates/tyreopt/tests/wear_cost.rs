@@ -272,7 +272,7 @@ fn per_tonne_km_and_co2() {
     let c = cost_breakdown(&e, 40.0, &a, &b, 18.0).unwrap();
     assert!((c.per_tonne_km.unwrap() * 18.0 * 100.0 - c.total_per_100km).abs() < 1e-9);
     // 40 L × 3.15 kg/kg × 0.835 kg/L = 105.21 kg.
-    assert!((c.co2_kg_per_100km - 105.21).abs() < 1e-9);
+    assert!((tyreopt::cost::co2_kg_per_100km(&e, 40.0) - 105.21).abs() < 1e-9);
     assert_eq!(
         cost_breakdown(&e, 40.0, &a, &b, 0.0).unwrap().per_tonne_km,
         None
