@@ -324,9 +324,10 @@ pub fn compile(
     }
     // Backward pass: brake early at the deceleration limit.
     let mut v = vlim_node.clone();
+    let mut dec_at = CurveCursor::new(&limits.dec);
     for i in (0..n).rev() {
         let vn = v[i + 1];
-        let dec = -limits.dec.at(vn).min(-1e-3); // > 0
+        let dec = -dec_at.at(vn).min(-1e-3); // > 0
         let reach = (vn * vn + 2.0 * dec * ds).sqrt();
         if v[i] > reach {
             v[i] = reach;
@@ -336,13 +337,15 @@ pub fn compile(
     let margin = 1.0 - settings.traction_margin_pct / 100.0;
     let k_air = 0.5 * veh.air_density_kg_m3 * veh.cd_a_m2;
     let crawl = 1.0; // m/s: below this, starting traction (first gear, clutch slip) applies
+    let mut traction_at = CurveCursor::new(&veh.max_traction_n);
+    let mut acc_at = CurveCursor::new(&limits.acc);
     for i in 0..n {
         let v0 = v[i];
         let vq = v0.max(crawl);
         let f_res =
             veh.mass_kg * G * (settings.reference_rrc * cos_a[i] + sin_a[i]) + k_air * vq * vq;
-        let a_trac = (margin * veh.max_traction_n.at(vq) - f_res) / veh.effective_mass_kg;
-        let a_lim = limits.acc.at(v0).min(a_trac);
+        let a_trac = (margin * traction_at.at(vq) - f_res) / veh.effective_mass_kg;
+        let a_lim = acc_at.at(v0).min(a_trac);
         let mut v1sq = v0 * v0 + 2.0 * a_lim * ds;
         if v1sq < crawl * crawl && a_lim < 0.0 {
             // Too steep even at crawl speed in the lowest gear.
@@ -385,6 +388,47 @@ pub fn compile(
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
     ))
+}
+
+/// [`Curve::at`] for a run of nearby queries: the segment search starts from the previous
+/// query's segment (speeds change little from cell to cell), so a lookup is a step or two
+/// instead of a binary search. The same segment and arithmetic as `Curve::at`, so the same
+/// values.
+struct CurveCursor<'a> {
+    c: &'a Curve,
+    /// Index of the last segment's right end (1 ..= n − 1).
+    j: usize,
+}
+
+impl<'a> CurveCursor<'a> {
+    fn new(c: &'a Curve) -> Self {
+        CurveCursor { c, j: 1 }
+    }
+
+    #[inline]
+    fn at(&mut self, x: f64) -> f64 {
+        let (xs, ys) = (&self.c.x, &self.c.y);
+        let n = xs.len();
+        if x <= xs[0] {
+            return ys[0];
+        }
+        if x >= xs[n - 1] {
+            return ys[n - 1];
+        }
+        // Now n >= 2 and xs[0] < x < xs[n-1]: find j with xs[j-1] <= x < xs[j] (the first index
+        // with xs[j] > x, as `partition_point` in `Curve::at`).
+        let mut j = self.j.clamp(1, n - 1);
+        while xs[j] <= x {
+            j += 1;
+        }
+        while xs[j - 1] > x {
+            j -= 1;
+        }
+        self.j = j;
+        let (x0, x1) = (xs[j - 1], xs[j]);
+        let t = (x - x0) / (x1 - x0);
+        ys[j - 1] + t * (ys[j] - ys[j - 1])
+    }
 }
 
 fn assemble(
@@ -572,6 +616,32 @@ mod tests {
         let h2 = run(&road(3.0), 2.0).unwrap();
         assert!((h2.altitude_change_m - hill.altitude_change_m).abs() < 1e-6);
         assert!((hill.altitude_change_m - 0.06 * 10000.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn curve_cursor_equals_curve_at() {
+        let c = Curve::new(
+            "t",
+            vec![0.0, 5.0, 6.0, 25.0, 30.0],
+            vec![80e3, 60e3, 61e3, 12e3, 9e3],
+        )
+        .unwrap();
+        let mut cur = CurveCursor::new(&c);
+        let mut x = 0.37f64;
+        for k in 0..2000 {
+            // wander up and down, jump now and then, and visit the nodes exactly
+            x = if k % 97 == 0 {
+                (k % 7) as f64 * 6.0 - 3.0
+            } else {
+                x + ((k * 37) % 11) as f64 * 0.05 - 0.24
+            };
+            for q in [x, 5.0, 6.0, 0.0, 30.0] {
+                assert_eq!(cur.at(q).to_bits(), c.at(q).to_bits(), "{q}");
+            }
+        }
+        let one = Curve::new("one", vec![3.0], vec![7.0]).unwrap();
+        assert_eq!(CurveCursor::new(&one).at(5.0), 7.0);
+        assert_eq!(CurveCursor::new(&one).at(1.0), 7.0);
     }
 
     #[test]
