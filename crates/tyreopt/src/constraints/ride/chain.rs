@@ -427,7 +427,8 @@ impl LinearModel {
                 b[k] -= l * b[k - 1];
             }
             let m2 = p.norm_sqr();
-            if !(m2.sqrt() > tiny) {
+            // a tiny or NaN pivot: let the pivoted solve decide
+            if m2.sqrt().partial_cmp(&tiny) != Some(std::cmp::Ordering::Greater) {
                 return None;
             }
             inv_p[k] = p.conj() * (1.0 / m2);
