@@ -467,6 +467,9 @@ pub struct OptimalTable {
     /// halves the table (820 kB) so it stays in cache — 7 significant digits are far finer than
     /// the interpolation error.
     nodes: Vec<[f32; 4]>,
+    /// The gear lane of `nodes` as integers (the fast lookup reads the nearest node's gear
+    /// without a float conversion).
+    gears: Vec<u16>,
 }
 
 /// Grid size of [`OptimalTable`] along wheel speed.
@@ -502,6 +505,7 @@ impl OptimalTable {
                 ]);
             }
         }
+        let gears = nodes.iter().map(|q| q[3] as u16).collect();
         OptimalTable {
             w_min,
             dw_inv: 1.0 / dw,
@@ -510,6 +514,7 @@ impl OptimalTable {
             dp_inv: 1.0 / dp,
             np,
             nodes,
+            gears,
         }
     }
 
@@ -538,8 +543,9 @@ impl OptimalTable {
     /// Bilinear interpolation at grid coordinates (fw, fp), both within the grid.
     #[inline(always)]
     fn interpolate(&self, fw: f64, fp: f64) -> ([f64; 3], usize) {
-        let iw = (fw as usize).min(self.nw - 2);
-        let ip = (fp as usize).min(self.np - 2);
+        // within the grid, so the (cheaper) conversion through i32 truncates alike
+        let iw = (fw as i32 as usize).min(self.nw - 2);
+        let ip = (fp as i32 as usize).min(self.np - 2);
         let tw = fw - iw as f64;
         let tp = fp - ip as f64;
         let r0 = iw * self.np + ip;
@@ -557,9 +563,11 @@ impl OptimalTable {
         }
         // The nearest node by index arithmetic, not branches (which side of a cell's middle a
         // step falls on is a coin toss for the branch predictor).
-        let corner = usize::from(tw >= 0.5) * 2 + usize::from(tp >= 0.5);
-        let near = [a[3], b[3], c[3], d[3]][corner];
-        ([out[0], out[1], out[2]], near as usize)
+        let corner = usize::from(tw >= 0.5) * self.np + usize::from(tp >= 0.5);
+        (
+            [out[0], out[1], out[2]],
+            usize::from(self.gears[r0 + corner]),
+        )
     }
 
     /// Interpolated (fuel g/s, engine power W, load fraction) and the nearest node's gear.
@@ -571,28 +579,7 @@ impl OptimalTable {
         let fp = ((p_wheel - self.p0) * self.dp_inv)
             .max(0.0)
             .min((self.np - 1) as f64);
-        let iw = (fw as usize).min(self.nw - 2);
-        let ip = (fp as usize).min(self.np - 2);
-        let tw = fw - iw as f64;
-        let tp = fp - ip as f64;
-        let r0 = iw * self.np + ip;
-        let r1 = r0 + self.np;
-        let wide = |q: &[f32; 4]| q.map(f64::from);
-        let (a, b) = (wide(&self.nodes[r0]), wide(&self.nodes[r0 + 1]));
-        let (c, d) = (wide(&self.nodes[r1]), wide(&self.nodes[r1 + 1]));
-        // All four lanes at once (the gear lane's result is unused), so the compiler can keep
-        // them in vector registers.
-        let mut out = [0.0; 4];
-        for k in 0..4 {
-            let x = a[k] + tp * (b[k] - a[k]);
-            let y = c[k] + tp * (d[k] - c[k]);
-            out[k] = x + tw * (y - x);
-        }
-        // The nearest node by index arithmetic, not branches (which side of a cell's middle a
-        // step falls on is a coin toss for the branch predictor).
-        let corner = usize::from(tw >= 0.5) * 2 + usize::from(tp >= 0.5);
-        let near = [a[3], b[3], c[3], d[3]][corner];
-        ([out[0], out[1], out[2]], near as usize)
+        self.interpolate(fw, fp)
     }
 }
 
@@ -689,6 +676,8 @@ fn simulate_quiet(
     let mut w_buf = [0.0f64; BLOCK];
     let mut t_buf = [0.0f64; BLOCK];
     let mut e_buf = [0.0f64; BLOCK];
+    let (mut f_buf, mut p_buf, mut fr_buf) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
+    let mut g_buf = [0usize; BLOCK];
     let mut start = 0;
     while start < n {
         let len = BLOCK.min(n - start);
@@ -735,20 +724,24 @@ fn simulate_quiet(
             t_buf[j] = f_wheel * r_drive;
             e_buf[j] = f_wheel * ds;
         }
-        for (j, i) in cells.enumerate() {
-            let (w_wheel, t_wheel, e_wheel) = (w_buf[j], t_buf[j], e_buf[j]);
-            let g_prev = gear;
-            let (fuel_rate, p_eng, fr) = match tab.lookup(w_wheel, t_wheel * w_wheel) {
-                Some(([f, p, fr], g)) => {
-                    gear = g;
-                    (f, p, fr)
-                }
+        // Engine table: independent lookups, kept apart from the accumulators so that many
+        // are in flight at once.
+        for j in 0..len {
+            let (w_wheel, t_wheel) = (w_buf[j], t_buf[j]);
+            let (f, p, fr, g) = match tab.lookup(w_wheel, t_wheel * w_wheel) {
+                Some(([f, p, fr], g)) => (f, p, fr, g),
                 None => {
                     let e = dl.fuel_optimal(w_wheel, t_wheel);
-                    gear = e.gear;
-                    (e.fuel_g_per_s, e.power_w, e.load_fraction)
+                    (e.fuel_g_per_s, e.power_w, e.load_fraction, e.gear)
                 }
             };
+            (f_buf[j], p_buf[j], fr_buf[j], g_buf[j]) = (f, p, fr, g);
+        }
+        for (j, i) in cells.enumerate() {
+            let e_wheel = e_buf[j];
+            let g_prev = gear;
+            let (fuel_rate, p_eng, fr) = (f_buf[j], p_buf[j], fr_buf[j]);
+            gear = g_buf[j];
             gear_shifts += u32::from(gear != g_prev && i > 0);
             max_frac = if fr > max_frac { fr } else { max_frac };
             exceeded += u32::from(fr > 1.0 + 1e-9);
