@@ -206,23 +206,6 @@ pub fn compile(
     let n = (length / ds).round() as usize;
     let ds = length / n as f64; // uniform cells spanning the road exactly
 
-    // Altitude at each road row (piecewise-linear, grade of row i holds until row i+1).
-    let mut h = vec![0.0; nrow];
-    for i in 1..nrow {
-        h[i] = h[i - 1]
-            + road.grade_pct[i - 1] / 100.0
-                * (road.distance_m[i] - road.distance_m[i - 1])
-                * height_scale;
-    }
-    let alt_at = |s: f64, hint: &mut usize| -> f64 {
-        while *hint + 1 < nrow && road.distance_m[*hint + 1] <= s {
-            *hint += 1;
-        }
-        let i = *hint;
-        let g = road.grade_pct[i] / 100.0 * height_scale;
-        h[i] + g * (s - road.distance_m[i])
-    };
-
     // A row with target 0 is a point stop (VECTO semantics): the stretch after it is driven at
     // the next positive target (or the last one before it, at the end of the road).
     let mut v_eff = road.target_speed_kmh.clone();
@@ -234,26 +217,57 @@ pub fn compile(
             v_eff[r] = next_pos;
         }
     }
-    let mut prev_pos = f64::NAN;
-    for x in v_eff.iter_mut() {
-        if x.is_nan() {
-            *x = prev_pos;
-        } else {
-            prev_pos = *x;
-        }
-    }
-    if v_eff.iter().all(|x| x.is_nan()) {
+    if next_pos.is_nan() {
+        // no row has a positive target, so every effective target would be undefined
         return Err(Error::invalid(
             format!("road {}", road.name),
             "every row has target speed 0; at least one must be > 0 km/h",
         ));
     }
+    // One forward pass over the rows for three things (each row is read once):
+    // - the altitude at each road row (piecewise-linear, grade of row i holds until row i+1);
+    // - the targets of rows after the last positive one;
+    // - stops: rows with a stop time, or a zero target speed, pin their nearest node to 0. Two
+    //   stops on neighbouring nodes (closer than a step) become one stop at the first, with
+    //   both idle times, so the truck never has to cover a cell at zero speed.
+    let mut h = vec![0.0; nrow];
+    let mut stop_s = vec![0.0; n + 1];
+    let mut vlim_node = vec![f64::INFINITY; n + 1];
+    let mut prev_pos = f64::NAN;
+    for r in 0..nrow {
+        if r > 0 {
+            h[r] = h[r - 1]
+                + road.grade_pct[r - 1] / 100.0
+                    * (road.distance_m[r] - road.distance_m[r - 1])
+                    * height_scale;
+        }
+        let x = &mut v_eff[r];
+        if x.is_nan() {
+            *x = prev_pos;
+        } else {
+            prev_pos = *x;
+        }
+        if road.stop_s[r] > 0.0 || road.target_speed_kmh[r] <= 0.0 {
+            let mut node = (((road.distance_m[r] - s0) / ds).round() as usize).min(n);
+            if node > 0 && vlim_node[node - 1] == 0.0 {
+                node -= 1;
+            }
+            vlim_node[node] = 0.0;
+            stop_s[node] += road.stop_s[r];
+        }
+    }
+    let alt_at = |s: f64, hint: &mut usize| -> f64 {
+        while *hint + 1 < nrow && road.distance_m[*hint + 1] <= s {
+            *hint += 1;
+        }
+        let i = *hint;
+        let g = road.grade_pct[i] / 100.0 * height_scale;
+        h[i] + g * (s - road.distance_m[i])
+    };
     let mut sin_a = Vec::with_capacity(n);
     let mut cos_a = Vec::with_capacity(n);
     let mut vt = Vec::with_capacity(n);
     let mut curv = Vec::with_capacity(n);
-    let mut stop_s = vec![0.0; n + 1];
-    let mut vlim_node = vec![f64::INFINITY; n + 1];
     let mut hint = 0usize;
     let mut row = 0usize;
     let mut h_prev = alt_at(s0, &mut hint);
@@ -285,19 +299,6 @@ pub fn compile(
         }
         vt.push(kmh_to_mps(v));
         curv.push(k);
-    }
-    // Stops: rows with a stop time, or a zero target speed, pin their nearest node to 0. Two
-    // stops on neighbouring nodes (closer than a step) become one stop at the first, with both
-    // idle times, so the truck never has to cover a cell at zero speed.
-    for r in 0..nrow {
-        if road.stop_s[r] > 0.0 || road.target_speed_kmh[r] <= 0.0 {
-            let mut node = (((road.distance_m[r] - s0) / ds).round() as usize).min(n);
-            if node > 0 && vlim_node[node - 1] == 0.0 {
-                node -= 1;
-            }
-            vlim_node[node] = 0.0;
-            stop_s[node] += road.stop_s[r];
-        }
     }
     if let Some(vc) = constant_speed_kmh {
         let v = kmh_to_mps(vc);
