@@ -206,23 +206,6 @@ pub fn compile(
     let n = (length / ds).round() as usize;
     let ds = length / n as f64; // uniform cells spanning the road exactly
 
-    // Altitude at each road row (piecewise-linear, grade of row i holds until row i+1).
-    let mut h = vec![0.0; nrow];
-    for i in 1..nrow {
-        h[i] = h[i - 1]
-            + road.grade_pct[i - 1] / 100.0
-                * (road.distance_m[i] - road.distance_m[i - 1])
-                * height_scale;
-    }
-    let alt_at = |s: f64, hint: &mut usize| -> f64 {
-        while *hint + 1 < nrow && road.distance_m[*hint + 1] <= s {
-            *hint += 1;
-        }
-        let i = *hint;
-        let g = road.grade_pct[i] / 100.0 * height_scale;
-        h[i] + g * (s - road.distance_m[i])
-    };
-
     // A row with target 0 is a point stop (VECTO semantics): the stretch after it is driven at
     // the next positive target (or the last one before it, at the end of the road).
     let mut v_eff = road.target_speed_kmh.clone();
@@ -234,26 +217,57 @@ pub fn compile(
             v_eff[r] = next_pos;
         }
     }
-    let mut prev_pos = f64::NAN;
-    for x in v_eff.iter_mut() {
-        if x.is_nan() {
-            *x = prev_pos;
-        } else {
-            prev_pos = *x;
-        }
-    }
-    if v_eff.iter().all(|x| x.is_nan()) {
+    if next_pos.is_nan() {
+        // no row has a positive target, so every effective target would be undefined
         return Err(Error::invalid(
             format!("road {}", road.name),
             "every row has target speed 0; at least one must be > 0 km/h",
         ));
     }
+    // One forward pass over the rows for three things (each row is read once):
+    // - the altitude at each road row (piecewise-linear, grade of row i holds until row i+1);
+    // - the targets of rows after the last positive one;
+    // - stops: rows with a stop time, or a zero target speed, pin their nearest node to 0. Two
+    //   stops on neighbouring nodes (closer than a step) become one stop at the first, with
+    //   both idle times, so the truck never has to cover a cell at zero speed.
+    let mut h = vec![0.0; nrow];
+    let mut stop_s = vec![0.0; n + 1];
+    let mut vlim_node = vec![f64::INFINITY; n + 1];
+    let mut prev_pos = f64::NAN;
+    for r in 0..nrow {
+        if r > 0 {
+            h[r] = h[r - 1]
+                + road.grade_pct[r - 1] / 100.0
+                    * (road.distance_m[r] - road.distance_m[r - 1])
+                    * height_scale;
+        }
+        let x = &mut v_eff[r];
+        if x.is_nan() {
+            *x = prev_pos;
+        } else {
+            prev_pos = *x;
+        }
+        if road.stop_s[r] > 0.0 || road.target_speed_kmh[r] <= 0.0 {
+            let mut node = (((road.distance_m[r] - s0) / ds).round() as usize).min(n);
+            if node > 0 && vlim_node[node - 1] == 0.0 {
+                node -= 1;
+            }
+            vlim_node[node] = 0.0;
+            stop_s[node] += road.stop_s[r];
+        }
+    }
+    let alt_at = |s: f64, hint: &mut usize| -> f64 {
+        while *hint + 1 < nrow && road.distance_m[*hint + 1] <= s {
+            *hint += 1;
+        }
+        let i = *hint;
+        let g = road.grade_pct[i] / 100.0 * height_scale;
+        h[i] + g * (s - road.distance_m[i])
+    };
     let mut sin_a = Vec::with_capacity(n);
     let mut cos_a = Vec::with_capacity(n);
     let mut vt = Vec::with_capacity(n);
     let mut curv = Vec::with_capacity(n);
-    let mut stop_s = vec![0.0; n + 1];
-    let mut vlim_node = vec![f64::INFINITY; n + 1];
     let mut hint = 0usize;
     let mut row = 0usize;
     let mut h_prev = alt_at(s0, &mut hint);
@@ -286,19 +300,6 @@ pub fn compile(
         vt.push(kmh_to_mps(v));
         curv.push(k);
     }
-    // Stops: rows with a stop time, or a zero target speed, pin their nearest node to 0. Two
-    // stops on neighbouring nodes (closer than a step) become one stop at the first, with both
-    // idle times, so the truck never has to cover a cell at zero speed.
-    for r in 0..nrow {
-        if road.stop_s[r] > 0.0 || road.target_speed_kmh[r] <= 0.0 {
-            let mut node = (((road.distance_m[r] - s0) / ds).round() as usize).min(n);
-            if node > 0 && vlim_node[node - 1] == 0.0 {
-                node -= 1;
-            }
-            vlim_node[node] = 0.0;
-            stop_s[node] += road.stop_s[r];
-        }
-    }
     if let Some(vc) = constant_speed_kmh {
         let v = kmh_to_mps(vc);
         let cells = n;
@@ -324,9 +325,10 @@ pub fn compile(
     }
     // Backward pass: brake early at the deceleration limit.
     let mut v = vlim_node.clone();
+    let mut dec_at = CurveCursor::new(&limits.dec);
     for i in (0..n).rev() {
         let vn = v[i + 1];
-        let dec = -limits.dec.at(vn).min(-1e-3); // > 0
+        let dec = -dec_at.at(vn).min(-1e-3); // > 0
         let reach = (vn * vn + 2.0 * dec * ds).sqrt();
         if v[i] > reach {
             v[i] = reach;
@@ -336,13 +338,15 @@ pub fn compile(
     let margin = 1.0 - settings.traction_margin_pct / 100.0;
     let k_air = 0.5 * veh.air_density_kg_m3 * veh.cd_a_m2;
     let crawl = 1.0; // m/s: below this, starting traction (first gear, clutch slip) applies
+    let mut traction_at = CurveCursor::new(&veh.max_traction_n);
+    let mut acc_at = CurveCursor::new(&limits.acc);
     for i in 0..n {
         let v0 = v[i];
         let vq = v0.max(crawl);
         let f_res =
             veh.mass_kg * G * (settings.reference_rrc * cos_a[i] + sin_a[i]) + k_air * vq * vq;
-        let a_trac = (margin * veh.max_traction_n.at(vq) - f_res) / veh.effective_mass_kg;
-        let a_lim = limits.acc.at(v0).min(a_trac);
+        let a_trac = (margin * traction_at.at(vq) - f_res) / veh.effective_mass_kg;
+        let a_lim = acc_at.at(v0).min(a_trac);
         let mut v1sq = v0 * v0 + 2.0 * a_lim * ds;
         if v1sq < crawl * crawl && a_lim < 0.0 {
             // Too steep even at crawl speed in the lowest gear.
@@ -385,6 +389,47 @@ pub fn compile(
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
     ))
+}
+
+/// [`Curve::at`] for a run of nearby queries: the segment search starts from the previous
+/// query's segment (speeds change little from cell to cell), so a lookup is a step or two
+/// instead of a binary search. The same segment and arithmetic as `Curve::at`, so the same
+/// values.
+struct CurveCursor<'a> {
+    c: &'a Curve,
+    /// Index of the last segment's right end (1 ..= n − 1).
+    j: usize,
+}
+
+impl<'a> CurveCursor<'a> {
+    fn new(c: &'a Curve) -> Self {
+        CurveCursor { c, j: 1 }
+    }
+
+    #[inline]
+    fn at(&mut self, x: f64) -> f64 {
+        let (xs, ys) = (&self.c.x, &self.c.y);
+        let n = xs.len();
+        if x <= xs[0] {
+            return ys[0];
+        }
+        if x >= xs[n - 1] {
+            return ys[n - 1];
+        }
+        // Now n >= 2 and xs[0] < x < xs[n-1]: find j with xs[j-1] <= x < xs[j] (the first index
+        // with xs[j] > x, as `partition_point` in `Curve::at`).
+        let mut j = self.j.clamp(1, n - 1);
+        while xs[j] <= x {
+            j += 1;
+        }
+        while xs[j - 1] > x {
+            j -= 1;
+        }
+        self.j = j;
+        let (x0, x1) = (xs[j - 1], xs[j]);
+        let t = (x - x0) / (x1 - x0);
+        ys[j - 1] + t * (ys[j] - ys[j - 1])
+    }
 }
 
 fn assemble(
@@ -572,6 +617,32 @@ mod tests {
         let h2 = run(&road(3.0), 2.0).unwrap();
         assert!((h2.altitude_change_m - hill.altitude_change_m).abs() < 1e-6);
         assert!((hill.altitude_change_m - 0.06 * 10000.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn curve_cursor_equals_curve_at() {
+        let c = Curve::new(
+            "t",
+            vec![0.0, 5.0, 6.0, 25.0, 30.0],
+            vec![80e3, 60e3, 61e3, 12e3, 9e3],
+        )
+        .unwrap();
+        let mut cur = CurveCursor::new(&c);
+        let mut x = 0.37f64;
+        for k in 0..2000 {
+            // wander up and down, jump now and then, and visit the nodes exactly
+            x = if k % 97 == 0 {
+                (k % 7) as f64 * 6.0 - 3.0
+            } else {
+                x + ((k * 37) % 11) as f64 * 0.05 - 0.24
+            };
+            for q in [x, 5.0, 6.0, 0.0, 30.0] {
+                assert_eq!(cur.at(q).to_bits(), c.at(q).to_bits(), "{q}");
+            }
+        }
+        let one = Curve::new("one", vec![3.0], vec![7.0]).unwrap();
+        assert_eq!(CurveCursor::new(&one).at(5.0), 7.0);
+        assert_eq!(CurveCursor::new(&one).at(1.0), 7.0);
     }
 
     #[test]
