@@ -61,4 +61,3 @@ pub struct ScenarioArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub step_m: Option<f64>,
 }
-

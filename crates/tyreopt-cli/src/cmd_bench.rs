@@ -11,8 +11,8 @@
 //! validating the inputs, the RRC surrogate already fitted).
 
 use crate::args::ScenarioArgs;
-use clap::Args;
 use anyhow::Result;
+use clap::Args;
 use std::time::Instant;
 use tyreopt::FitmentSpec;
 
@@ -60,7 +60,9 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     let steps = c.cycle().len();
     let budget = (a.seconds / 4.0).max(0.05);
     let compile_s = time_it(budget, 3, || tyreopt::compile(&truck, &mission))?;
-    let prep_s = time_it(budget, 10, || c.prepare(&fit).map(|p| p.drive().effective_mass_kg))?;
+    let prep_s = time_it(budget, 10, || {
+        c.prepare(&fit).map(|p| p.drive().effective_mass_kg)
+    })?;
     // cold: a new mission (another payload) on the loaded truck, compiled, prepared, evaluated
     let mut k = 0u32;
     let cold_s = time_it(budget, 3, || {

@@ -1,9 +1,9 @@
 //! `tyreopt compare`: tyres × roads, like thesis Tables 4 and 5, ranked by total cost per road.
 
 use crate::args::{Format, ScenarioArgs};
-use clap::Args;
 use crate::output;
 use anyhow::Result;
+use clap::Args;
 use comfy_table::{Cell, CellAlignment, ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
 use rayon::prelude::*;
 use tyreopt::{FitmentSpec, Report};

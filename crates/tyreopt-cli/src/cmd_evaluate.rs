@@ -1,10 +1,10 @@
 //! `tyreopt evaluate`: one scenario, as a readable summary or JSON, with an optional trace.
 
 use crate::args::ScenarioArgs;
-use clap::Args;
-use std::path::PathBuf;
 use crate::output;
 use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
 use tyreopt::FitmentSpec;
 
 #[derive(Args, Debug)]

@@ -91,7 +91,9 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     let o = optimize::optimize(&c, &base, &st)?;
     // The best feasible tyre of the shipped catalogue on the same compiled mission.
     let best_j = optimize::best_catalogue(&c, &inp.rrc()?, &select::default_catalogue()?)?;
-    let saving = best_j.as_ref().map(|b| b.total_per_100km - o.total_per_100km);
+    let saving = best_j
+        .as_ref()
+        .map(|b| b.total_per_100km - o.total_per_100km);
     match a.format {
         OptFormat::Json => {
             let j = OptJson {

@@ -405,10 +405,6 @@ pub fn predictions_csv(points: &[RrcPoint], evals: &[RrcEval]) -> String {
     out
 }
 
-/// Write `text` to `path` via a temporary file in the same directory and a rename, so that an
-/// interrupted run never leaves a half-written file.
-
-
 #[cfg(test)]
 mod tests {
     use super::*;

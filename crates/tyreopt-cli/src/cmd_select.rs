@@ -183,7 +183,10 @@ fn table(c: &Compiled, rs: &[Ranked], tyres: &[TyreSpec]) -> String {
     }
     let mut out = format!(
         "{} — road {}, payload {:.0} kg {}\n{t}\n",
-        c.mission().name, c.cycle().name, c.mission().payload_kg, c.mission().load_type
+        c.mission().name,
+        c.cycle().name,
+        c.mission().payload_kg,
+        c.mission().load_type
     );
     for r in rs.iter().filter(|r| r.report.is_none()) {
         out.push_str(&format!(

@@ -28,10 +28,15 @@ fn main() -> ExitCode {
             }
             // One line, like every other input error: clap's first line without its prefix.
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
+            let line: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .filter(|l| !l.is_empty())
+                .collect();
             eprintln!(
                 "tyreopt: error: {}",
-                first.trim_start_matches("error: ").trim()
+                line.join(" ").trim_start_matches("error: ")
             );
             return ExitCode::from(2);
         }

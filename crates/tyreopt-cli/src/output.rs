@@ -6,7 +6,9 @@ use std::path::Path;
 use tyreopt::formats::load::Loader;
 use tyreopt::scenario::{self, Options};
 use tyreopt::tyre::RrcSetup;
-use tyreopt::{Compiled, Fitment, FitmentSpec, Mission, MissionSpec, Truck, TruckSpec, Tyre, TyreSpec};
+use tyreopt::{
+    Compiled, Fitment, FitmentSpec, Mission, MissionSpec, Truck, TruckSpec, Tyre, TyreSpec,
+};
 
 /// A usage error found by the CLI itself (exit code 2).
 #[derive(Debug)]

@@ -131,7 +131,13 @@ pub fn cost_breakdown(
     if economics.mode == CostMode::PerAxle {
         rear.validate("rear", economics.mode)?;
     }
-    Ok(breakdown(economics, fuel_l_per_100km, front, rear, payload_t))
+    Ok(breakdown(
+        economics,
+        fuel_l_per_100km,
+        front,
+        rear,
+        payload_t,
+    ))
 }
 
 /// [`cost_breakdown`] on inputs that are valid by construction (a validated mission's economics,

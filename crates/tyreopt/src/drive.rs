@@ -43,13 +43,13 @@ use crate::units::{G, radps_to_rpm};
 pub struct Vehicle {
     /// Gearbox and final drive.
     pub powertrain: Powertrain,
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub mass_kg: f64,
-    /// Static front axle load [N].
+    /// Static front axle load \[N\].
     pub front_load_n: f64,
-    /// Static rear axle load [N].
+    /// Static rear axle load \[N\].
     pub rear_load_n: f64,
-    /// Drag area [m²] × ½ρ: aerodynamic force = `k_air · v²` [N·s²/m²].
+    /// Drag area \[m²\] × ½ρ: aerodynamic force = `k_air · v²` [N·s²/m²].
     pub k_air: f64,
     /// Driveline rotating inertia as a fraction of mass [-].
     pub driveline_rotating_mass_fraction: f64,
@@ -62,7 +62,7 @@ pub struct AxleTyres {
     pub rrc: SpeedTable,
     /// Number of tyres on the axle.
     pub n_tyres: u32,
-    /// Rolling radius [m].
+    /// Rolling radius \[m\].
     pub radius_m: f64,
     /// Axle longitudinal slip stiffness [N per unit slip] (sum over the axle's tyres).
     pub slip_stiffness_n: f64,
@@ -70,7 +70,7 @@ pub struct AxleTyres {
     pub inertia_kg_m2: f64,
     /// Wear model of one tyre on this axle (thesis eqs 13–16, 25–28).
     pub wear: WearModel,
-    /// Per speed node: (RRC, K·wear factor [mm/J], surface-temperature rise [K]) — the RRC
+    /// Per speed node: (RRC, K·wear factor [mm/J], surface-temperature rise \[K\]) — the RRC
     /// table and [`WearModel::speed_terms`] on one grid, so a step does one lookup per axle.
     pub speed_terms: AxleSpeedTable,
 }
@@ -133,7 +133,7 @@ pub struct Prepared {
     pub front: AxleTyres,
     /// Drive axle.
     pub rear: AxleTyres,
-    /// Mass plus rotating inertia reflected to the road [kg].
+    /// Mass plus rotating inertia reflected to the road \[kg\].
     pub effective_mass_kg: f64,
     /// Shift speeds for the drive tyres' radius (eqs 20–21).
     pub shift: ShiftSpeeds,
@@ -162,40 +162,40 @@ impl Prepared {
     }
 }
 
-/// Energies [J], fuel and counters of one run.
+/// Energies \[J\], fuel and counters of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DriveResult {
-    /// Work against front rolling resistance [J].
+    /// Work against front rolling resistance \[J\].
     pub roll_front_j: f64,
-    /// Work against rear rolling resistance [J].
+    /// Work against rear rolling resistance \[J\].
     pub roll_rear_j: f64,
-    /// Aerodynamic work [J].
+    /// Aerodynamic work \[J\].
     pub air_j: f64,
-    /// Net grade work (m·g·Δh) [J].
+    /// Net grade work (m·g·Δh) \[J\].
     pub grade_j: f64,
-    /// Net inertia work (ΔKE incl. rotating parts) [J].
+    /// Net inertia work (ΔKE incl. rotating parts) \[J\].
     pub inertia_j: f64,
-    /// Dissipated while braking (engine drag + service brake) [J].
+    /// Dissipated while braking (engine drag + service brake) \[J\].
     pub brake_j: f64,
-    /// Gearbox, final drive, clutch slip and drive-tyre slip losses [J].
+    /// Gearbox, final drive, clutch slip and drive-tyre slip losses \[J\].
     pub driveline_loss_j: f64,
-    /// Of `driveline_loss_j`, the drive tyres' longitudinal slip loss [J].
+    /// Of `driveline_loss_j`, the drive tyres' longitudinal slip loss \[J\].
     pub tyre_slip_j: f64,
-    /// Auxiliary energy [J].
+    /// Auxiliary energy \[J\].
     pub aux_j: f64,
-    /// Positive engine work [J].
+    /// Positive engine work \[J\].
     pub engine_positive_j: f64,
-    /// Fuel [g].
+    /// Fuel \[g\].
     pub fuel_g: f64,
-    /// Driving time (without stops) [s].
+    /// Driving time (without stops) \[s\].
     pub drive_time_s: f64,
-    /// Standstill time [s].
+    /// Standstill time \[s\].
     pub standstill_s: f64,
-    /// Distance [m].
+    /// Distance \[m\].
     pub distance_m: f64,
-    /// Distance-weighted sum of front RRC [m] (divide by distance for the mean).
+    /// Distance-weighted sum of front RRC \[m\] (divide by distance for the mean).
     pub rrc_front_x_m: f64,
-    /// Distance-weighted sum of rear RRC [m].
+    /// Distance-weighted sum of rear RRC \[m\].
     pub rrc_rear_x_m: f64,
     /// Cells where the engine torque exceeded full load (should be 0: the driver plans for it).
     pub full_load_exceeded_steps: u32,
@@ -203,9 +203,9 @@ pub struct DriveResult {
     pub max_torque_fraction: f64,
     /// Gear changes.
     pub gear_shifts: u32,
-    /// Front tyre wear over the run [mm].
+    /// Front tyre wear over the run \[mm\].
     pub wear_front_mm: f64,
-    /// Rear tyre wear over the run [mm].
+    /// Rear tyre wear over the run \[mm\].
     pub wear_rear_mm: f64,
     /// Distance-weighted sum of the front surface temperature [°C·m].
     pub temp_front_x_m: f64,
@@ -216,9 +216,9 @@ pub struct DriveResult {
 /// One simulated cell, as written to a trace.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Step {
-    /// Time at the end of the cell, stops before it included [s].
+    /// Time at the end of the cell, stops before it included \[s\].
     pub time_s: f64,
-    /// Distance at the end of the cell [m].
+    /// Distance at the end of the cell \[m\].
     pub distance_m: f64,
     /// Mean speed [km/h].
     pub speed_kmh: f64,
@@ -228,11 +228,11 @@ pub struct Step {
     pub grade_pct: f64,
     /// Gear (1-based).
     pub gear: usize,
-    /// Engine speed [rpm].
+    /// Engine speed \[rpm\].
     pub engine_rpm: f64,
-    /// Engine torque incl. auxiliaries [Nm].
+    /// Engine torque incl. auxiliaries \[Nm\].
     pub engine_torque_nm: f64,
-    /// Full-load torque at that speed [Nm].
+    /// Full-load torque at that speed \[Nm\].
     pub full_load_nm: f64,
     /// Fuel rate [g/s].
     pub fuel_g_per_s: f64,
@@ -250,17 +250,17 @@ pub struct Step {
     pub surface_temp_front_c: f64,
     /// Rear surface temperature [°C].
     pub surface_temp_rear_c: f64,
-    /// Tractive force at the wheels [N].
+    /// Tractive force at the wheels \[N\].
     pub wheel_force_n: f64,
-    /// Work at the wheels over the cell (F·ds, signed) [J].
+    /// Work at the wheels over the cell (F·ds, signed) \[J\].
     pub wheel_work_j: f64,
-    /// Positive engine work over the cell (incl. auxiliaries) [J].
+    /// Positive engine work over the cell (incl. auxiliaries) \[J\].
     pub engine_positive_j: f64,
-    /// Driveline loss over the cell [J].
+    /// Driveline loss over the cell \[J\].
     pub driveline_loss_j: f64,
-    /// Dissipated while braking over the cell [J].
+    /// Dissipated while braking over the cell \[J\].
     pub brake_j: f64,
-    /// Auxiliary energy over the cell [J].
+    /// Auxiliary energy over the cell \[J\].
     pub aux_j: f64,
 }
 
@@ -289,11 +289,11 @@ impl Recorder for Vec<Step> {
 pub struct EnginePoint {
     /// Gear (0-based).
     pub gear: usize,
-    /// Engine speed [rpm].
+    /// Engine speed \[rpm\].
     pub n_rpm: f64,
-    /// Engine torque incl. auxiliaries [Nm].
+    /// Engine torque incl. auxiliaries \[Nm\].
     pub torque_nm: f64,
-    /// Engine power incl. auxiliaries (signed) [W].
+    /// Engine power incl. auxiliaries (signed) \[W\].
     pub power_w: f64,
     /// Fuel rate [g/s].
     pub fuel_g_per_s: f64,
@@ -302,7 +302,7 @@ pub struct EnginePoint {
 }
 
 /// Gearbox + engine operating-point logic, independent of the tyre: everything is a function of
-/// the wheel's angular speed [rad/s] and torque [Nm].
+/// the wheel's angular speed [rad/s] and torque \[Nm\].
 #[derive(Debug, Clone)]
 pub struct Driveline {
     /// Engine.
@@ -311,7 +311,7 @@ pub struct Driveline {
     pub total_ratio: Vec<f64>,
     /// Driveline efficiency per gear.
     pub efficiency: Vec<f64>,
-    /// Auxiliary power [W].
+    /// Auxiliary power \[W\].
     pub aux_w: f64,
     /// Torque-reserve factor (1 − reserve) [-].
     pub reserve: f64,
@@ -333,7 +333,7 @@ impl Driveline {
         }
     }
 
-    /// Engine speed [rpm], angular speed [rad/s] and torque incl. aux [Nm] in gear `g`.
+    /// Engine speed \[rpm\], angular speed [rad/s] and torque incl. aux \[Nm\] in gear `g`.
     /// Below idle the clutch slips (drive-off): the engine runs at idle.
     #[inline]
     pub fn op(&self, g: usize, w_wheel: f64, t_wheel: f64) -> (f64, f64, f64) {
@@ -448,7 +448,7 @@ impl Driveline {
     }
 }
 
-/// The fuel-optimal decision tabulated over wheel speed [rad/s] × wheel power [W], built once
+/// The fuel-optimal decision tabulated over wheel speed [rad/s] × wheel power \[W\], built once
 /// per truck. Fuel rate and engine power are continuous in both (the minimum over gears of
 /// continuous functions), and nearly linear in wheel power at a given speed (Willans line), so
 /// bilinear interpolation reproduces the direct per-step choice closely; the test
@@ -518,7 +518,7 @@ impl OptimalTable {
         }
     }
 
-    /// Whether (wheel speed [rad/s], wheel power [W]) lies inside the table (outside it — drive-off
+    /// Whether (wheel speed [rad/s], wheel power \[W\]) lies inside the table (outside it — drive-off
     /// below idle, braking harder than ±1.05 × rated power — the loop uses the direct choice, so
     /// nothing is clamped).
     #[inline]

@@ -14,37 +14,37 @@ use serde::{Deserialize, Serialize};
 pub struct Fuel {
     /// Fuel consumption [L/100 km].
     pub l_per_100km: f64,
-    /// Fuel used over the mission [L].
+    /// Fuel used over the mission \[L\].
     pub litres: f64,
-    /// Fuel used over the mission [kg].
+    /// Fuel used over the mission \[kg\].
     pub kg: f64,
     /// Mean brake-specific fuel consumption over positive engine work [g/kWh].
     pub bsfc_g_per_kwh: f64,
 }
 
-/// Energy bookkeeping [kWh]; `engine_positive = roll_front + roll_rear + air + grade + inertia +
+/// Energy bookkeeping \[kWh\]; `engine_positive = roll_front + roll_rear + air + grade + inertia +
 /// brake + driveline_loss + aux` (see `drive` module docs).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyKwh {
-    /// Work against front rolling resistance [kWh].
+    /// Work against front rolling resistance \[kWh\].
     pub roll_front: f64,
-    /// Work against rear rolling resistance [kWh].
+    /// Work against rear rolling resistance \[kWh\].
     pub roll_rear: f64,
-    /// Aerodynamic work [kWh].
+    /// Aerodynamic work \[kWh\].
     pub air: f64,
-    /// Net potential energy change (signed) [kWh].
+    /// Net potential energy change (signed) \[kWh\].
     pub grade: f64,
-    /// Net kinetic energy change (signed) [kWh].
+    /// Net kinetic energy change (signed) \[kWh\].
     pub inertia: f64,
-    /// Dissipated while braking, engine motoring drag included [kWh].
+    /// Dissipated while braking, engine motoring drag included \[kWh\].
     pub brake: f64,
-    /// Gearbox, final drive, clutch and drive-tyre slip losses [kWh].
+    /// Gearbox, final drive, clutch and drive-tyre slip losses \[kWh\].
     pub driveline_loss: f64,
-    /// Of `driveline_loss`, the drive tyres' longitudinal slip [kWh] (information).
+    /// Of `driveline_loss`, the drive tyres' longitudinal slip \[kWh\] (information).
     pub tyre_slip: f64,
-    /// Auxiliaries [kWh].
+    /// Auxiliaries \[kWh\].
     pub aux: f64,
-    /// Positive engine work [kWh].
+    /// Positive engine work \[kWh\].
     pub engine_positive: f64,
 }
 
@@ -137,9 +137,9 @@ pub struct Wear {
     pub front_mm_per_100km: f64,
     /// Rear tyre wear [mm/100 km].
     pub rear_mm_per_100km: f64,
-    /// Front tyre life to the minimum depth [km].
+    /// Front tyre life to the minimum depth \[km\].
     pub front_life_km: f64,
-    /// Rear tyre life to the minimum depth [km].
+    /// Rear tyre life to the minimum depth \[km\].
     pub rear_life_km: f64,
     /// Distance-weighted mean front surface temperature [°C].
     pub front_surface_temp_c: f64,
@@ -205,7 +205,7 @@ pub struct RideReport {
     pub result: RideResult,
     /// limit − a_w [m/s²].
     pub margin_m_s2: f64,
-    /// Road Φ0 used [m³].
+    /// Road Φ0 used \[m³\].
     pub phi0_m3: f64,
     /// Mean moving speed of the drive [km/h].
     pub speed_kmh: f64,
@@ -244,19 +244,19 @@ pub struct Subject {
     pub mission: String,
     /// Road name.
     pub road: String,
-    /// Payload [kg].
+    /// Payload \[kg\].
     pub payload_kg: f64,
     /// `liquid` or `solid`.
     pub load_type: LoadType,
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub mass_kg: f64,
-    /// Static front axle load [kg].
+    /// Static front axle load \[kg\].
     pub front_axle_kg: f64,
-    /// Static rear axle load [kg].
+    /// Static rear axle load \[kg\].
     pub rear_axle_kg: f64,
-    /// Front tyre's new tread depth [mm].
+    /// Front tyre's new tread depth \[mm\].
     pub tread_depth_mm: f64,
-    /// Front tyre's price [currency].
+    /// Front tyre's price \[currency\].
     pub tyre_price: f64,
 }
 
@@ -265,9 +265,9 @@ pub struct Subject {
 pub struct Report {
     /// What was evaluated.
     pub subject: Subject,
-    /// Distance [km].
+    /// Distance \[km\].
     pub distance_km: f64,
-    /// Duration including stops [s].
+    /// Duration including stops \[s\].
     pub duration_s: f64,
     /// Mean speed including stops [km/h].
     pub mean_speed_kmh: f64,

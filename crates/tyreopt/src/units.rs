@@ -53,12 +53,12 @@ pub fn psi_to_kpa(p_psi: f64) -> f64 {
 pub fn j_to_kwh(e_j: f64) -> f64 {
     e_j / 3.6e6
 }
-/// Road grade in percent → angle [rad].
+/// Road grade in percent → angle \[rad\].
 #[inline]
 pub fn grade_pct_to_rad(grade_pct: f64) -> f64 {
     (grade_pct / 100.0).atan()
 }
-/// Angle [rad] → grade in percent.
+/// Angle \[rad\] → grade in percent.
 #[inline]
 pub fn rad_to_grade_pct(alpha_rad: f64) -> f64 {
     alpha_rad.tan() * 100.0

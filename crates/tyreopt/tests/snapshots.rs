@@ -27,7 +27,10 @@ fn rounded(v: Value) -> Value {
 #[test]
 fn default_scenario_report() {
     let r = tyreopt::evaluate(&Scenario::default_scenario().unwrap()).unwrap();
-    insta::assert_json_snapshot!("default_scenario", rounded(serde_json::to_value(&r).unwrap()));
+    insta::assert_json_snapshot!(
+        "default_scenario",
+        rounded(serde_json::to_value(&r).unwrap())
+    );
 }
 
 #[test]

@@ -14,10 +14,10 @@
 //! The thesis's `L_r` is the CoG–rear distance `b` and `L_f` the CoG–front distance `a`, so its
 //! eq 31 equals the classic gradient divided by the mass. Positive = understeer.
 //!
-//! Acceptance band: no published band for trucks was found (PHYSICS-NOTES §6.4 [U]). Defaults:
+//! Acceptance band: no published band for trucks was found (PHYSICS-NOTES §6.4 \[U\]). Defaults:
 //! `min_deg_per_g = 0` — a truck must not oversteer (an oversteering vehicle has a critical
 //! speed `v = sqrt(L/|K_us|)` above which it is unstable; textbook single-track result);
-//! `max_deg_per_g = 15` [U] — a generous sluggishness bound that contains the strongly
+//! `max_deg_per_g = 15` \[U\] — a generous sluggishness bound that contains the strongly
 //! understeering twin-tyre example of PHYSICS-NOTES §6.4 (13.9 deg/g).
 
 use serde::{Deserialize, Serialize};
@@ -49,11 +49,11 @@ impl Default for HandlingBand {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HandlingParams {
-    /// Vehicle mass [kg], > 0.
+    /// Vehicle mass \[kg\], > 0.
     pub mass_kg: f64,
-    /// CoG distance behind the front axle [m], in (0, wheelbase).
+    /// CoG distance behind the front axle \[m\], in (0, wheelbase).
     pub cog_x_from_front_m: f64,
-    /// Wheelbase [m], > 0.
+    /// Wheelbase \[m\], > 0.
     pub wheelbase_m: f64,
     /// Front axle cornering stiffness C_f [N/rad], > 0 (sum over its tyres).
     pub front_axle_cornering_stiffness_n_per_rad: f64,

@@ -37,7 +37,7 @@ use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::tyre::stiffness::{FrictionParams, Surface, peak_friction_unchecked};
 use crate::units::G;
 
-/// Upper limit of the searched slope angle [deg].
+/// Upper limit of the searched slope angle \[deg\].
 pub const MAX_SEARCH_ANGLE_DEG: f64 = 60.0;
 /// Number of scan steps over the search interval before bisection.
 pub const SCAN_STEPS: usize = 30;
@@ -48,13 +48,13 @@ pub const SCAN_STEPS: usize = 30;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartabilityParams {
-    /// Gross mass on the road [kg], > 0.
+    /// Gross mass on the road \[kg\], > 0.
     pub mass_kg: f64,
-    /// Horizontal CoG distance behind the front axle [m], in (0, wheelbase).
+    /// Horizontal CoG distance behind the front axle \[m\], in (0, wheelbase).
     pub cog_x_from_front_m: f64,
-    /// CoG height above the road [m], >= 0 (used only with `load_transfer`).
+    /// CoG height above the road \[m\], >= 0 (used only with `load_transfer`).
     pub cog_height_m: f64,
-    /// Wheelbase, front axle to (equivalent) rear axle [m], > 0.
+    /// Wheelbase, front axle to (equivalent) rear axle \[m\], > 0.
     pub wheelbase_m: f64,
     /// Maximum engine torque available for the start [N·m], > 0 (e.g. the full-load curve's
     /// value at launch speed).
@@ -65,7 +65,7 @@ pub struct StartabilityParams {
     pub final_drive_ratio: f64,
     /// Driveline efficiency engine → wheel [-], in (0, 1] (1 reproduces thesis eq 30).
     pub driveline_efficiency: f64,
-    /// Rolling radius of the driven (rear) tyres [m], > 0.
+    /// Rolling radius of the driven (rear) tyres \[m\], > 0.
     pub wheel_radius_m: f64,
     /// Low-speed rolling-resistance coefficient of the front tyres [-], >= 0 (e.g. 0.006).
     pub rrc_front: f64,
@@ -73,7 +73,7 @@ pub struct StartabilityParams {
     pub rrc_rear: f64,
     /// Number of tyres on the driven axle(s) [-], >= 1 (4 for twin tyres on one axle).
     pub rear_tyre_count: u32,
-    /// Groove (tread) depth of the driven tyres [mm], >= 0 (affects wet grip).
+    /// Groove (tread) depth of the driven tyres \[mm\], >= 0 (affects wet grip).
     pub rear_groove_mm: f64,
     /// Road surface state.
     #[serde(default)]
@@ -109,7 +109,7 @@ pub enum StartLimit {
 pub struct StartabilityResult {
     /// Steepest grade the truck can start on [%] (tan α × 100); 0 if it cannot start on the flat.
     pub max_grade_pct: f64,
-    /// The same as an angle [deg].
+    /// The same as an angle \[deg\].
     pub max_grade_deg: f64,
     /// The force that bounds traction at that grade (on the flat when it cannot start).
     pub limited_by: StartLimit,
@@ -119,11 +119,11 @@ pub struct StartabilityResult {
     pub margin_pct: f64,
     /// Whether the truck can start on the required grade.
     pub ok: bool,
-    /// Engine-limited traction `T·i_1·i_f·η/R` [N].
+    /// Engine-limited traction `T·i_1·i_f·η/R` \[N\].
     pub engine_force_n: f64,
-    /// Friction-limited traction at the maximum grade [N].
+    /// Friction-limited traction at the maximum grade \[N\].
     pub friction_force_n: f64,
-    /// Rear (driven) axle load normal to the road at the maximum grade [N].
+    /// Rear (driven) axle load normal to the road at the maximum grade \[N\].
     pub rear_axle_load_n: f64,
     /// True when the grade was not bounded inside the search interval and is reported at its
     /// upper end (60° or front-axle lift).
@@ -177,7 +177,7 @@ impl StartabilityParams {
         self.friction.validate()
     }
 
-    /// Axle loads normal to the road `(front, rear)` [N] at slope angle `alpha_rad`.
+    /// Axle loads normal to the road `(front, rear)` \[N\] at slope angle `alpha_rad`.
     pub fn axle_loads_n(&self, alpha_rad: f64) -> (f64, f64) {
         let l = self.wheelbase_m;
         let a = self.cog_x_from_front_m;

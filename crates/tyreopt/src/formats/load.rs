@@ -210,7 +210,13 @@ fn parse_engine(spec: &EngineSpec) -> Result<Engine> {
     } else {
         super::parse_vmap(&mb, &spec.fuel_map)?
     };
-    let fb = source_bytes(&spec.full_load_curve, "vfld", "truck.engine", "engine data", hint)?;
+    let fb = source_bytes(
+        &spec.full_load_curve,
+        "vfld",
+        "truck.engine",
+        "engine data",
+        hint,
+    )?;
     let fl = super::parse_vfld(&fb, &spec.full_load_curve)?;
     Engine::new(
         &EngineData {
@@ -287,11 +293,7 @@ fn file_key(spec: &str) -> String {
         return spec.to_string();
     }
     match std::fs::metadata(spec) {
-        Ok(m) => format!(
-            "{spec}\u{0}{}\u{0}{:?}",
-            m.len(),
-            m.modified().ok()
-        ),
+        Ok(m) => format!("{spec}\u{0}{}\u{0}{:?}", m.len(), m.modified().ok()),
         Err(_) => spec.to_string(),
     }
 }
@@ -369,7 +371,8 @@ impl Loader {
             spec.cylinders,
             spec.idle_speed_rpm
         );
-        self.engines.get_or(&key, || Ok(Arc::new(parse_engine(spec)?)))
+        self.engines
+            .get_or(&key, || Ok(Arc::new(parse_engine(spec)?)))
     }
 
     /// The driver's acceleration limits (`embedded:vecto-truck` or a `.vacc` path).

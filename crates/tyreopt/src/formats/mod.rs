@@ -29,7 +29,6 @@ pub mod vecto_vehicle;
 
 use std::path::Path;
 
-
 use crate::error::{Error, Result};
 
 pub use engine_csv::{parse_fuel_mg_per_stroke_csv, read_fuel_mg_per_stroke_csv_file};

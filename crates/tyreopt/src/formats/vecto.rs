@@ -709,7 +709,7 @@ pub fn read_vgbx_file(path: &Path) -> Result<GearboxSpec> {
 /// One axle of a VECTO vehicle (`AxleConfig.Axles[]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AxleSpec {
-    /// Tyre size text, `Wheels` (e.g. `315/70 R22.5`; see [`super::parse_tyre_size`]).
+    /// Tyre size text, `Wheels` (e.g. `315/70 R22.5`; see [`crate::tyre::parse_tyre_size`]).
     pub wheels: String,
     /// Twin tyres on this axle, `TwinTyres` (default false).
     pub twin_tyres: bool,

@@ -1,4 +1,4 @@
-//! Build a tyreopt [`Truck`] and [`Fitment`] from a VECTO vehicle (`.vveh` + `.vgbx` + `.veng`),
+//! Build a tyreopt [`crate::TruckSpec`] and [`crate::FitmentSpec`] from a VECTO vehicle (`.vveh` + `.vgbx` + `.veng`),
 //! so that VECTO's own generic vehicles can be run through tyreopt and compared with VECTO's
 //! published `.vsum` results (VECTO-NOTES §2–4, §7).
 //!
@@ -165,9 +165,9 @@ pub enum CrossWind {
         /// Speed the correction is evaluated at [km/h].
         speed_kmh: f64,
     },
-    /// A given effective CdA [m²] (e.g. from [`cycle_weighted_crosswind_cda_m2`]).
+    /// A given effective CdA \[m²\] (e.g. from [`cycle_weighted_crosswind_cda_m2`]).
     Effective {
-        /// The effective CdA [m²], > 0.
+        /// The effective CdA \[m²\], > 0.
         cd_a_m2: f64,
     },
 }
@@ -197,7 +197,7 @@ pub struct VectoVehicleOptions {
     pub substitute_gear_loss_maps: Option<GearLossMaps>,
     /// Cross-wind correction of CdA.
     pub crosswind: CrossWind,
-    /// Wheelbase [m], 2–8 (VECTO has none; 3.7 m is a typical 4x2 tractor — it only places the
+    /// Wheelbase \[m\], 2–8 (VECTO has none; 3.7 m is a typical 4x2 tractor — it only places the
     /// CoG, whose *fraction* of the wheelbase sets the axle split).
     pub wheelbase_m: f64,
 }
@@ -317,7 +317,7 @@ pub struct VectoVehicle {
     pub engine: VectoEngineSpec,
     /// The efficiencies used.
     pub efficiencies: DrivelineEfficiencies,
-    /// The declared CdA before any cross-wind correction [m²].
+    /// The declared CdA before any cross-wind correction \[m²\].
     pub declared_cd_a_m2: f64,
     /// The options used.
     pub options: VectoVehicleOptions,
@@ -354,7 +354,7 @@ pub fn vecto_total_rrc(axles: &[(f64, f64, f64, u32)], mass_kg: f64) -> Result<f
     Ok(rrc)
 }
 
-/// VECTO's declaration-mode effective CdA [m²] at vehicle speed `speed_kmh` [km/h] (0–130):
+/// VECTO's declaration-mode effective CdA \[m²\] at vehicle speed `speed_kmh` [km/h] (0–130):
 /// the drag area averaged over wind directions α = 0°, 10°, …, 180° (end points half weight) of
 /// a 3 m/s wind, CdA(β) = CdA + a1·β + a2·β² + a3·β³ (β the yaw angle in degrees,
 /// tan β = v_w·sin α / (v + v_w·cos α)), weighted by (v_air / v)². Below 60 km/h the 60 km/h value
@@ -398,7 +398,7 @@ pub fn vecto_crosswind_cda_m2(
     Ok(c0 + (c1 - c0) * (speed_kmh - lo) / 5.0)
 }
 
-/// The constant CdA [m²] that gives the same aerodynamic work over `cycle` as VECTO's
+/// The constant CdA \[m²\] that gives the same aerodynamic work over `cycle` as VECTO's
 /// speed-dependent declaration CdA: Σ CdA(v̄_i)·⟨v²⟩_i·ds_i / Σ ⟨v²⟩_i·ds_i over the cells.
 pub fn cycle_weighted_crosswind_cda_m2(
     cycle: &Cycle,
@@ -575,7 +575,7 @@ fn axle_tyre(vveh: &Path, i: usize, a: &super::vecto::AxleSpec, name: &str) -> R
 }
 
 /// Load a VECTO vehicle: `.vveh`, `.vgbx` and `.veng` paths plus the declaration inputs in
-/// `opts`, into a validated tyreopt [`Truck`] and [`Fitment`] (see the module docs for the
+/// `opts`, into a validated tyreopt [`crate::TruckSpec`] and [`crate::FitmentSpec`] (see the module docs for the
 /// mapping and its limits).
 ///
 /// Efficiencies: the axle map (`Gears[0].LossMap`) and the direct/indirect gear maps (the

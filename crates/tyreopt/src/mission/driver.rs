@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DriverSettings {
-    /// Distance step of the simulation grid [m].
+    /// Distance step of the simulation grid \[m\].
     pub step_m: f64,
     /// Acceleration limits: `embedded:vecto-truck` or a `.vacc` path.
     pub acceleration_limits: String,
@@ -38,7 +38,7 @@ pub struct DriverSettings {
     pub traction_margin_pct: f64,
     /// Reference RRC [-] used to plan accelerations on climbs.
     pub reference_rrc: f64,
-    /// Longest cell [m] a run of constant-speed cruise cells is merged into (altitude change and
+    /// Longest cell \[m\] a run of constant-speed cruise cells is merged into (altitude change and
     /// mean square curvature kept exactly); `step_m` or less disables merging.
     pub max_merged_step_m: f64,
 }
@@ -87,15 +87,15 @@ pub struct AccelLimits {
 /// What the driver needs to know about the vehicle (from the truck and a reference tyre).
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleForDriver {
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub mass_kg: f64,
-    /// Mass plus rotating inertia reflected to the wheels [kg].
+    /// Mass plus rotating inertia reflected to the wheels \[kg\].
     pub effective_mass_kg: f64,
-    /// Drag coefficient × frontal area [m²].
+    /// Drag coefficient × frontal area \[m²\].
     pub cd_a_m2: f64,
     /// Air density [kg/m³].
     pub air_density_kg_m3: f64,
-    /// Maximum tractive force at the wheels [N] vs speed [m/s] (best gear at full load).
+    /// Maximum tractive force at the wheels \[N\] vs speed [m/s] (best gear at full load).
     pub max_traction_n: Curve,
 }
 
@@ -106,9 +106,9 @@ pub struct VehicleForDriver {
 pub struct Cycle {
     /// Road name.
     pub name: String,
-    /// The fine grid's step [m] (`DriverSettings::step_m`, adjusted to span the road exactly).
+    /// The fine grid's step \[m\] (`DriverSettings::step_m`, adjusted to span the road exactly).
     pub base_step_m: f64,
-    /// Per cell: length [m] — the fine step where the speed changes, cruise runs merged up to
+    /// Per cell: length \[m\] — the fine step where the speed changes, cruise runs merged up to
     /// `DriverSettings::max_merged_step_m`.
     pub ds_m: Vec<f64>,
     /// Speed at each node [m/s] (n_cells + 1 values).
@@ -119,7 +119,7 @@ pub struct Cycle {
     pub v2_mean: Vec<f64>,
     /// Per cell: acceleration [m/s²].
     pub accel_mps2: Vec<f64>,
-    /// Per cell: duration [s].
+    /// Per cell: duration \[s\].
     pub dt_s: Vec<f64>,
     /// Per cell: sin of the road angle [-].
     pub sin_a: Vec<f64>,
@@ -131,15 +131,15 @@ pub struct Cycle {
     pub curvature_per_m: Vec<f64>,
     /// Per cell: target speed [m/s] (after stops and limits, before the driver).
     pub v_target_mps: Vec<f64>,
-    /// Per node: standstill time [s] (stops).
+    /// Per node: standstill time \[s\] (stops).
     pub stop_s: Vec<f64>,
-    /// Total altitude change [m] (end − start), from the resampled grades.
+    /// Total altitude change \[m\] (end − start), from the resampled grades.
     pub altitude_change_m: f64,
-    /// Total distance [m].
+    /// Total distance \[m\].
     pub distance_m: f64,
-    /// Total time including stops [s].
+    /// Total time including stops \[s\].
     pub duration_s: f64,
-    /// Time at standstill [s].
+    /// Time at standstill \[s\].
     pub standstill_s: f64,
     /// The per-fitment speed tables' grid over this drive's speeds
     /// ([`crate::tyre::SpeedTable::grid`] of the highest node speed, the range the evaluation
@@ -305,14 +305,16 @@ pub fn compile(
         let cells = n;
         let v_node = vec![v; cells + 1];
         return Ok(assemble(
-            road.name.clone(),
-            ds,
-            v_node,
-            vec![v; cells],
-            sin_a,
-            curv,
-            vec![0.0; cells + 1],
-            h_prev - h_start,
+            FineGrid {
+                name: road.name.clone(),
+                ds,
+                v_node,
+                v_target: vec![v; cells],
+                sin_a,
+                curv,
+                stop_s: vec![0.0; cells + 1],
+                altitude_change_m: h_prev - h_start,
+            },
             lateral_accel_rms_m_s2,
             settings.max_merged_step_m,
         ));
@@ -378,14 +380,16 @@ pub fn compile(
         }
     }
     Ok(assemble(
-        road.name.clone(),
-        ds,
-        v,
-        vt,
-        sin_a,
-        curv,
-        stop_s,
-        h_prev - h_start,
+        FineGrid {
+            name: road.name.clone(),
+            ds,
+            v_node: v,
+            v_target: vt,
+            sin_a,
+            curv,
+            stop_s,
+            altitude_change_m: h_prev - h_start,
+        },
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
     ))
@@ -432,18 +436,36 @@ impl<'a> CurveCursor<'a> {
     }
 }
 
-fn assemble(
+/// The fine (uniform-step) grid the driver passes produced, before cruise cells are merged.
+struct FineGrid {
     name: String,
+    /// Step [m].
     ds: f64,
+    /// Node speeds [m/s].
     v_node: Vec<f64>,
+    /// Cell target speeds [m/s].
     v_target: Vec<f64>,
+    /// Cell sin(grade angle) [-].
     sin_a: Vec<f64>,
+    /// Cell curvature [1/m].
     curv: Vec<f64>,
+    /// Stop duration at each node [s].
     stop_s: Vec<f64>,
+    /// Altitude change over the road [m].
     altitude_change_m: f64,
-    lateral_accel_rms_m_s2: f64,
-    max_merged_step_m: f64,
-) -> Cycle {
+}
+
+fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64) -> Cycle {
+    let FineGrid {
+        name,
+        ds,
+        v_node,
+        v_target,
+        sin_a,
+        curv,
+        stop_s,
+        altitude_change_m,
+    } = fine;
     let n_fine = v_target.len();
     // Merge runs of cruise cells (same speed at both ends, no stop inside) up to
     // `max_merged_step_m`: the altitude change (Σ sin α·ds) and the mean square curvature are

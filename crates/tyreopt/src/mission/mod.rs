@@ -10,8 +10,8 @@ use crate::truck::LoadType;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use economics::Economics;
 pub use driver::{AccelLimits, Cycle, DriverSettings};
+pub use economics::Economics;
 pub use road::RoadProfile;
 
 /// Which speed(s) the ride-comfort constraint is evaluated at.
@@ -60,7 +60,7 @@ pub struct MissionSpec {
     /// Road: `embedded:longhaul`, `embedded:regional`, `embedded:urban`, or a path to a `.vdri`
     /// or road `.csv` (resolved relative to the mission file).
     pub road: String,
-    /// Payload [kg].
+    /// Payload \[kg\].
     pub payload_kg: f64,
     /// How the payload sits (`liquid` or `solid`).
     #[serde(default)]
@@ -129,7 +129,7 @@ fn default_air() -> f64 {
 }
 
 impl MissionSpec {
-    /// A mission on `road` (`embedded:NAME` or a path) at `payload_kg` [kg] with every other
+    /// A mission on `road` (`embedded:NAME` or a path) at `payload_kg` \[kg\] with every other
     /// key at its default (as a TOML file with only these three keys).
     pub fn new(name: &str, road: &str, payload_kg: f64) -> Self {
         MissionSpec {
@@ -242,7 +242,11 @@ impl Serialize for Mission {
 impl Mission {
     /// Check `spec` once and join it with its loaded road and acceleration limits (see
     /// `formats::load`).
-    pub fn new(spec: MissionSpec, road: Arc<RoadProfile>, limits: Arc<AccelLimits>) -> Result<Self> {
+    pub fn new(
+        spec: MissionSpec,
+        road: Arc<RoadProfile>,
+        limits: Arc<AccelLimits>,
+    ) -> Result<Self> {
         spec.validate()?;
         let phi0_m3 = parse_roughness(&spec.roughness)?;
         Ok(Mission {
@@ -286,7 +290,7 @@ impl Mission {
         &self.limits
     }
 
-    /// Road roughness Φ0 [m³] at Ω0 = 1 rad/m (from `roughness`).
+    /// Road roughness Φ0 \[m³\] at Ω0 = 1 rad/m (from `roughness`).
     pub fn phi0_m3(&self) -> f64 {
         self.phi0_m3
     }

@@ -21,13 +21,13 @@ pub struct WearCalibration {
     pub axle: Axle,
     /// Wear constant before [nm/J].
     pub k_before_nm_per_j: f64,
-    /// Life before [km].
+    /// Life before \[km\].
     pub life_before_km: f64,
     /// Calibrated wear constant [nm/J].
     pub k_nm_per_j: f64,
-    /// Life with the calibrated constant, re-evaluated [km].
+    /// Life with the calibrated constant, re-evaluated \[km\].
     pub life_km: f64,
-    /// Target life [km].
+    /// Target life \[km\].
     pub target_life_km: f64,
 }
 

@@ -16,7 +16,7 @@ use crate::tyre::{Fitment, RrcChoice, SpeedTable, Tyre, TyreRrc};
 /// the wear model are in the drive loop's [`AxleTyres`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreparedAxle {
-    /// Per-tyre static load [N].
+    /// Per-tyre static load \[N\].
     pub load_per_tyre_n: f64,
     /// Number of tyres on the axle.
     pub n_tyres: u32,
@@ -77,7 +77,12 @@ impl Compiled {
     pub fn prepare<'a>(&'a self, fitment: &'a Fitment) -> Result<PreparedFitment<'a>> {
         let t = &self.truck;
         let (front, af) = self
-            .prepare_axle(&fitment.front, self.loads.front_n, t.tyres_front, t.toe_front_deg)
+            .prepare_axle(
+                &fitment.front,
+                self.loads.front_n,
+                t.tyres_front,
+                t.toe_front_deg,
+            )
             .map_err(|e| name_axle(e, "tyre.front", &fitment.front))?;
         let (rear, ar) = self
             .prepare_axle(&fitment.rear, self.loads.rear_n, t.tyres_rear, t.toe_rear())
@@ -124,15 +129,19 @@ impl Compiled {
             })?,
         };
         let cx = longitudinal_slip_stiffness_n(load, tyre.pressure_kpa, &tyre.slip_stiffness)?;
-        let ca = cornering_stiffness_n_per_rad(load, tyre.pressure_kpa, g.width_mm, &tyre.cornering)?;
+        let ca =
+            cornering_stiffness_n_per_rad(load, tyre.pressure_kpa, g.width_mm, &tyre.cornering)?;
         let kz = vertical_stiffness_n_per_m(
             tyre.pressure_kpa,
             g.width_mm,
             g.diameter_mm,
             &tyre.vertical_stiffness,
         )?;
-        let geom =
-            TyreThermalGeometry::from_tyre_dimensions(g.diameter_mm, g.width_mm, g.rim_diameter_in)?;
+        let geom = TyreThermalGeometry::from_tyre_dimensions(
+            g.diameter_mm,
+            g.width_mm,
+            g.rim_diameter_in,
+        )?;
         // The groove term uses the mean depth over the tyre's life, (new + minimum)/2, since
         // wear is reported as a life-average rate.
         let wear = WearModel::new(

@@ -71,7 +71,8 @@ impl PreparedFitment<'_> {
             &axle_cost(&fit.rear, wear_r, c.truck.tyres_rear),
             m.payload_kg / 1000.0,
         );
-        let feasible = constraints.startability.ok && constraints.handling.ok && constraints.ride.ok;
+        let feasible =
+            constraints.startability.ok && constraints.handling.ok && constraints.ride.ok;
         Ok(Report {
             subject: subject(self, fit),
             distance_km: km,

@@ -5,8 +5,8 @@
 //! rayon pool (tested with 1- and 2-thread pools in `tests/study.rs`).
 
 use crate::error::Result;
-use crate::report::Report;
 use crate::model::Compiled;
+use crate::report::Report;
 use crate::tyre::{Fitment, FitmentSpec, RrcSetup};
 use rayon::prelude::*;
 

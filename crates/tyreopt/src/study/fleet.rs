@@ -22,7 +22,7 @@ pub struct MissionBest {
     pub mission: String,
     /// Road name.
     pub road: String,
-    /// Payload [kg].
+    /// Payload \[kg\].
     pub payload_kg: f64,
     /// Weight of the mission in the fleet (e.g. km per year) [-].
     pub weight: f64,

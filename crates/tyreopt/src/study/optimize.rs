@@ -1,6 +1,6 @@
 //! Constrained tyre design (MODEL.md §8 "optimize"): minimise the total cost of operation over
-//! four continuous tyre parameters — inflation pressure [kPa], outer diameter [mm], section
-//! width [mm], groove depth [mm] — inside the RRC surrogate's validity region (thesis Table 1),
+//! four continuous tyre parameters — inflation pressure \[kPa\], outer diameter \[mm\], section
+//! width \[mm\], groove depth \[mm\] — inside the RRC surrogate's validity region (thesis Table 1),
 //! subject to the three constraints of MODEL.md §1 (startability margin ≥ 0, understeer
 //! gradient inside the handling band, ride r.m.s. ≤ the comfort limit).
 //!
@@ -15,7 +15,7 @@
 //!
 //! # Assumptions (stated, not from the thesis)
 //! - **Price model** ([`PriceModel`]): the price of a tyre design scales with a rubber-volume
-//!   proxy, `price = fixed + k · W · (D − d_rim) · tread` [mm³], fitted by least squares on a
+//!   proxy, `price = fixed + k · W · (D − d_rim) · tread` \[mm³\], fitted by least squares on a
 //!   catalogue (by default the shipped one). Without it a bigger tyre would cost nothing and
 //!   the design would run to the bounds.
 //! - The design's new tread depth equals its groove depth (a new tyre), the rest of the tyre
@@ -25,8 +25,8 @@
 //! - The same design runs on both axles (the thesis uses one tyre everywhere).
 
 use crate::error::{Error, Result};
-use crate::report::Report;
 use crate::model::Compiled;
+use crate::report::Report;
 use crate::surrogate::design::scrambled_halton;
 use crate::tyre::rrc_surrogate::{VALIDITY_LOWER, VALIDITY_UPPER};
 use crate::tyre::{Fitment, Tyre, TyreSpec};
@@ -38,13 +38,13 @@ use std::cell::{Cell, RefCell};
 /// A continuous tyre design.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Design {
-    /// Inflation pressure [kPa].
+    /// Inflation pressure \[kPa\].
     pub pressure_kpa: f64,
-    /// Outer diameter [mm].
+    /// Outer diameter \[mm\].
     pub diameter_mm: f64,
-    /// Section width [mm].
+    /// Section width \[mm\].
     pub width_mm: f64,
-    /// Groove (= new tread) depth [mm].
+    /// Groove (= new tread) depth \[mm\].
     pub groove_mm: f64,
 }
 
@@ -67,7 +67,7 @@ impl Design {
     }
 }
 
-/// Inset [kPa] of the pressure bounds from the exact psi conversion, so that the kPa → psi
+/// Inset \[kPa\] of the pressure bounds from the exact psi conversion, so that the kPa → psi
 /// round trip never lands a hair outside Table 1.
 pub const PSI_ROUNDING_KPA: f64 = 1e-6;
 
@@ -130,19 +130,19 @@ impl DesignBounds {
 /// Tyre price model `price = fixed + per_mm3 · W·(D − d_rim)·tread` (module docs; assumption).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PriceModel {
-    /// Fixed part [currency].
+    /// Fixed part \[currency\].
     pub fixed: f64,
     /// Price per mm³ of the volume proxy W·(D − d_rim)·tread [currency/mm³].
     pub per_mm3: f64,
 }
 
 impl PriceModel {
-    /// The volume proxy W·(D − d_rim)·tread [mm³] (W, D, tread in mm, rim in inch).
+    /// The volume proxy W·(D − d_rim)·tread \[mm³\] (W, D, tread in mm, rim in inch).
     pub fn volume_mm3(width_mm: f64, diameter_mm: f64, rim_in: f64, tread_mm: f64) -> f64 {
         width_mm * (diameter_mm - rim_in * 25.4) * tread_mm
     }
 
-    /// Price of a design [currency].
+    /// Price of a design \[currency\].
     pub fn price(&self, width_mm: f64, diameter_mm: f64, rim_in: f64, tread_mm: f64) -> f64 {
         (self.fixed + self.per_mm3 * Self::volume_mm3(width_mm, diameter_mm, rim_in, tread_mm))
             .max(0.0)
@@ -647,7 +647,7 @@ fn finish(
 /// everything that is not a design variable. The result's `feasible` is that of the
 /// re-evaluated design.
 pub fn optimize(compiled: &Compiled, base: &Tyre, settings: &OptimizeSettings) -> Result<Optimum> {
-        let eval = model_eval(compiled, base, &settings.price);
+    let eval = model_eval(compiled, base, &settings.price);
     let sol = solve(&eval, settings, Objective::Cost, None)?;
     finish(compiled, base, settings, &sol, None)
 }
@@ -678,7 +678,7 @@ pub fn pareto(
             format!("must be between 2 and 200, got {points}"),
         ));
     }
-        let eval = model_eval(compiled, base, &settings.price);
+    let eval = model_eval(compiled, base, &settings.price);
     let cheap = solve(&eval, settings, Objective::Cost, None)?;
     let comfy = solve(&eval, settings, Objective::Ride, None)?;
     let (r_hi, r_lo) = (cheap.outcome.ride_m_s2, comfy.outcome.ride_m_s2);

@@ -17,8 +17,8 @@
 //! kg/t (= N/kN). Every error names the file and the 1-based line.
 
 use crate::error::{Error, Result};
-use crate::report::Report;
 use crate::model::Compiled;
+use crate::report::Report;
 use crate::tyre::{FitmentSpec, RrcSetup, TyreSpec};
 use serde::{Deserialize, Serialize};
 

@@ -5,7 +5,7 @@
 //! `pressure_kpa`, `diameter_mm`, `width_mm`, `groove_depth_mm`, `wheelbase_m`,
 //! `road_height_scale`). A tyre property (pressure, diameter, width, groove, or any `tyre.*`
 //! path) changes only the fitment, so the mission is compiled once and every value is a new
-//! [`Fitment`] on the same [`Compiled`] (the base tyre stays the driver's reference tyre, so every
+//! [`Fitment`] on the same [`crate::Compiled`] (the base tyre stays the driver's reference tyre, so every
 //! value is driven on exactly the same speed trace). Any other parameter changes the compiled
 //! mission: each value is compiled once and evaluated once. Either way the values run in
 //! parallel (rayon) and come back in input order, so results do not depend on the thread count.
@@ -17,9 +17,9 @@
 //! `fitment.rear.X` on one.
 
 use crate::error::{Error, Result};
-use crate::report::Report;
 use crate::formats::load::Loader;
 use crate::model::compile;
+use crate::report::Report;
 use crate::scenario::Scenario;
 use crate::study::{RESPONSE_COLUMNS, Responses};
 use crate::tyre::{Fitment, FitmentSpec, TyreSpec};
@@ -30,19 +30,19 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SweepParam {
-    /// Payload [kg] (`mission.payload_kg`; liquid or solid by `mission.load_type`).
+    /// Payload \[kg\] (`mission.payload_kg`; liquid or solid by `mission.load_type`).
     Payload,
     /// Constant speed over the whole road [km/h] (`mission.constant_speed_kmh`, thesis Fig 17).
     Speed,
-    /// Inflation pressure of every tyre [kPa] (`tyre.pressure_kpa`).
+    /// Inflation pressure of every tyre \[kPa\] (`tyre.pressure_kpa`).
     Pressure,
-    /// Outer diameter of every tyre [mm] (`tyre.diameter_mm`).
+    /// Outer diameter of every tyre \[mm\] (`tyre.diameter_mm`).
     Diameter,
-    /// Section width of every tyre [mm] (`tyre.width_mm`).
+    /// Section width of every tyre \[mm\] (`tyre.width_mm`).
     Width,
-    /// Groove depth the RRC surrogate sees [mm] (`tyre.groove_depth_mm`).
+    /// Groove depth the RRC surrogate sees \[mm\] (`tyre.groove_depth_mm`).
     Groove,
-    /// Wheelbase [m] (`truck.wheelbase_m`; the front axle stays, the rear axle moves, thesis 4.4.1).
+    /// Wheelbase \[m\] (`truck.wheelbase_m`; the front axle stays, the rear axle moves, thesis 4.4.1).
     Wheelbase,
     /// Factor on road height [-] (`mission.road_height_scale`, thesis Table 6).
     Height,
@@ -472,9 +472,9 @@ pub fn run_with_progress(
         scenarios
             .par_iter()
             .map(|s| {
-                let r = s.load_with(&loader).and_then(|i| {
-                    compile(&i.truck, &i.mission)?.evaluate(&i.fitment)
-                });
+                let r = s
+                    .load_with(&loader)
+                    .and_then(|i| compile(&i.truck, &i.mission)?.evaluate(&i.fitment));
                 done();
                 r
             })

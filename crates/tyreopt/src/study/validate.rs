@@ -12,10 +12,10 @@
 //! thesis numbers below are copied from its text (tables 2–6, section 4.3).
 
 use crate::error::{Error, Result};
-use crate::report::Report;
 use crate::formats::load::Loader;
 use crate::mission::MissionSpec;
 use crate::model::{Compiled, compile};
+use crate::report::Report;
 use crate::scenario::{Scenario, default_missions, default_tyres};
 use crate::study::sweep::{self, Marker, SweepParam, SweepPoint};
 use crate::truck::LoadType;
@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 /// How finely to rerun chapter 4.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ValidationSettings {
-    /// Simulation distance step [m]; `None` keeps the missions' own (10 m by default).
+    /// Simulation distance step \[m\]; `None` keeps the missions' own (10 m by default).
     pub step_m: Option<f64>,
     /// Points per sweep [-] (≥ 3).
     pub sweep_points: usize,
@@ -51,7 +51,7 @@ impl ValidationSettings {
     }
 }
 
-/// Thesis Table 2: road class, Φ0 [m³], Wk r.m.s. full load and unloaded [m/s²].
+/// Thesis Table 2: road class, Φ0 \[m³\], Wk r.m.s. full load and unloaded [m/s²].
 pub const THESIS_TABLE2: [(&str, f64, f64, f64); 4] = [
     ("good", 1e-6, 0.2890, 0.3030),
     ("normal", 5e-6, 0.6462, 0.6775),
@@ -75,9 +75,9 @@ pub struct CostRow {
     pub fuel_price_per_l: f64,
     /// Front wear [mm/100 km].
     pub front_wear_mm_per_100km: f64,
-    /// Tread depth [mm].
+    /// Tread depth \[mm\].
     pub tread_depth_mm: f64,
-    /// Tyre price [SEK].
+    /// Tyre price \[SEK\].
     pub tyre_price: f64,
     /// Fuel cost [SEK/100 km].
     pub fuel_cost_per_100km: f64,
@@ -139,7 +139,7 @@ pub fn eq32(
 pub struct RideRow {
     /// Road class (`good`, `normal`, `bad`, `very-bad`).
     pub road: String,
-    /// Φ0 [m³].
+    /// Φ0 \[m³\].
     pub phi0_m3: f64,
     /// Ours, full load [m/s²].
     pub full_m_s2: f64,

@@ -153,19 +153,19 @@ impl Grid2 {
 /// Raw engine data as read from files (VECTO `.vmap`/`.vfld`, or our CSVs), before validation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EngineData {
-    /// Fuel-map engine speeds [rpm] (scattered, organised in speed lines).
+    /// Fuel-map engine speeds \[rpm\] (scattered, organised in speed lines).
     pub map_speed_rpm: Vec<f64>,
-    /// Fuel-map torques [Nm].
+    /// Fuel-map torques \[Nm\].
     pub map_torque_nm: Vec<f64>,
     /// Fuel-map fuel rates [g/h].
     pub map_fuel_g_per_h: Vec<f64>,
-    /// Full-load curve speeds [rpm], strictly increasing.
+    /// Full-load curve speeds \[rpm\], strictly increasing.
     pub curve_speed_rpm: Vec<f64>,
-    /// Full-load torque [Nm] at `curve_speed_rpm`.
+    /// Full-load torque \[Nm\] at `curve_speed_rpm`.
     pub full_load_nm: Vec<f64>,
-    /// Motoring (drag) torque [Nm], <= 0, at `curve_speed_rpm`.
+    /// Motoring (drag) torque \[Nm\], <= 0, at `curve_speed_rpm`.
     pub drag_nm: Vec<f64>,
-    /// Idle speed [rpm].
+    /// Idle speed \[rpm\].
     pub idle_speed_rpm: f64,
 }
 
@@ -174,19 +174,19 @@ pub struct EngineData {
 pub struct Engine {
     /// Fuel rate [g/s] on a regular (rpm, Nm) grid.
     fuel_g_per_s: Grid2,
-    /// Full-load torque [Nm] vs speed [rpm].
+    /// Full-load torque \[Nm\] vs speed \[rpm\].
     pub full_load: Curve,
-    /// Drag torque [Nm] (<= 0) vs speed [rpm].
+    /// Drag torque \[Nm\] (<= 0) vs speed \[rpm\].
     pub drag: Curve,
-    /// Idle speed [rpm].
+    /// Idle speed \[rpm\].
     pub idle_speed_rpm: f64,
-    /// Lowest speed of the full-load curve [rpm].
+    /// Lowest speed of the full-load curve \[rpm\].
     pub min_speed_rpm: f64,
-    /// Highest speed of the full-load curve [rpm] (the engine is never run above it).
+    /// Highest speed of the full-load curve \[rpm\] (the engine is never run above it).
     pub max_speed_rpm: f64,
-    /// Peak full-load torque [Nm].
+    /// Peak full-load torque \[Nm\].
     pub max_torque_nm: f64,
-    /// Rated (peak) power [W].
+    /// Rated (peak) power \[W\].
     pub rated_power_w: f64,
 }
 
@@ -350,19 +350,19 @@ impl Engine {
         })
     }
 
-    /// Fuel rate [g/s] at engine speed [rpm] and torque [Nm] (fuel map, bilinear on the grid).
+    /// Fuel rate [g/s] at engine speed \[rpm\] and torque \[Nm\] (fuel map, bilinear on the grid).
     #[inline]
     pub fn fuel_g_per_s(&self, speed_rpm: f64, torque_nm: f64) -> f64 {
         self.fuel_g_per_s.at(speed_rpm, torque_nm)
     }
 
-    /// Full-load torque [Nm] at engine speed [rpm] (clamped at the curve's ends).
+    /// Full-load torque \[Nm\] at engine speed \[rpm\] (clamped at the curve's ends).
     #[inline]
     pub fn full_load_nm(&self, speed_rpm: f64) -> f64 {
         self.full_load.at(speed_rpm)
     }
 
-    /// Drag (motoring) torque [Nm, <= 0] at engine speed [rpm].
+    /// Drag (motoring) torque [Nm, <= 0] at engine speed \[rpm\].
     #[inline]
     pub fn drag_nm(&self, speed_rpm: f64) -> f64 {
         self.drag.at(speed_rpm)

@@ -29,7 +29,9 @@ impl std::str::FromStr for ShiftStrategy {
         match s {
             "thesis" => Ok(ShiftStrategy::Thesis),
             "fuel-optimal" => Ok(ShiftStrategy::FuelOptimal),
-            _ => Err(format!("shift strategy must be thesis or fuel-optimal, got {s:?}")),
+            _ => Err(format!(
+                "shift strategy must be thesis or fuel-optimal, got {s:?}"
+            )),
         }
     }
 }
@@ -40,9 +42,9 @@ impl std::str::FromStr for ShiftStrategy {
 pub struct ShiftSettings {
     /// Gear-choice strategy.
     pub strategy: ShiftStrategy,
-    /// Thesis eq 20 `w_map(end)` [rpm] (2100 in the thesis).
+    /// Thesis eq 20 `w_map(end)` \[rpm\] (2100 in the thesis).
     pub upshift_reference_rpm: f64,
-    /// Thesis eq 21 `w_map(end-1)` [rpm] (1900 in the thesis).
+    /// Thesis eq 21 `w_map(end-1)` \[rpm\] (1900 in the thesis).
     pub downshift_reference_rpm: f64,
     /// Thesis eqs 20–21 factor [-] (0.8).
     pub shift_factor: f64,

@@ -58,9 +58,9 @@ pub struct EngineSpec {
     pub full_load_curve: String,
     /// Number of cylinders (for mg/stroke maps).
     pub cylinders: u32,
-    /// Displacement [L] (information only).
+    /// Displacement \[L\] (information only).
     pub displacement_l: f64,
-    /// Idle speed [rpm].
+    /// Idle speed \[rpm\].
     pub idle_speed_rpm: f64,
 }
 
@@ -97,47 +97,47 @@ impl Powertrain {
 }
 
 /// A truck as written in its TOML file (thesis 3.1.1): a 4x2 rigid with driven rear axle.
-/// Positions `x` are measured from the front axle rearwards [m]; heights from the ground [m].
+/// Positions `x` are measured from the front axle rearwards \[m\]; heights from the ground \[m\].
 /// Checked once into a [`Truck`] by [`Truck::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TruckSpec {
     /// Name for reports.
     pub name: String,
-    /// Curb mass (truck with body, driver, fuel, no payload) [kg].
+    /// Curb mass (truck with body, driver, fuel, no payload) \[kg\].
     pub curb_mass_kg: f64,
-    /// Curb centre of gravity behind the front axle [m].
+    /// Curb centre of gravity behind the front axle \[m\].
     pub curb_cog_x_m: f64,
-    /// Curb centre-of-gravity height [m].
+    /// Curb centre-of-gravity height \[m\].
     pub curb_cog_height_m: f64,
-    /// Wheelbase [m].
+    /// Wheelbase \[m\].
     pub wheelbase_m: f64,
-    /// Front end of the load platform behind the front axle [m].
+    /// Front end of the load platform behind the front axle \[m\].
     pub platform_start_x_m: f64,
-    /// Rear end of the load platform behind the front axle [m].
+    /// Rear end of the load platform behind the front axle \[m\].
     pub platform_end_x_m: f64,
-    /// Payload capacity [kg]; solid load of this mass fills the platform.
+    /// Payload capacity \[kg\]; solid load of this mass fills the platform.
     pub payload_capacity_kg: f64,
-    /// Centre of gravity of a liquid load behind the front axle [m]; default: platform middle.
+    /// Centre of gravity of a liquid load behind the front axle \[m\]; default: platform middle.
     #[serde(default)]
     pub liquid_cog_x_m: Option<f64>,
-    /// Payload centre-of-gravity height [m].
+    /// Payload centre-of-gravity height \[m\].
     pub payload_cog_height_m: f64,
     /// Number of tyres on the front (steer) axle.
     pub tyres_front: u32,
     /// Number of tyres on the rear (drive) axle (4 = twin tyres).
     pub tyres_rear: u32,
-    /// Front toe angle [deg] (thesis eq 14).
+    /// Front toe angle \[deg\] (thesis eq 14).
     pub toe_front_deg: f64,
-    /// Rear toe angle [deg]; default front toe / 4 (thesis 3.2.1).
+    /// Rear toe angle \[deg\]; default front toe / 4 (thesis 3.2.1).
     #[serde(default)]
     pub toe_rear_deg: Option<f64>,
-    /// Drag coefficient × frontal area [m²].
+    /// Drag coefficient × frontal area \[m²\].
     pub cd_a_m2: f64,
     /// Extra rotating inertia of the driveline reflected to the wheels, as a fraction of the
     /// vehicle mass [-] (the tyres' own inertia is added from the tyres).
     pub driveline_rotating_mass_fraction: f64,
-    /// Constant auxiliary power on the engine [kW].
+    /// Constant auxiliary power on the engine \[kW\].
     pub aux_power_kw: f64,
     /// Powertrain.
     pub powertrain: Powertrain,
@@ -146,7 +146,7 @@ pub struct TruckSpec {
     /// Vertical-dynamics parameters for the ride-comfort constraint.
     #[serde(default)]
     pub ride: TruckRide,
-    /// Rolling radius of the drive wheels the driver model plans with [mm] (its traction limit
+    /// Rolling radius of the drive wheels the driver model plans with \[mm\] (its traction limit
     /// and effective mass; every fitment then drives the same trace). Default: VECTO's dynamic
     /// radius of a 315/70 R22.5, D·3.03/(2π) = 488.27 mm.
     #[serde(default)]
@@ -265,7 +265,7 @@ impl TruckSpec {
         Ok(())
     }
 
-    /// The driver model's wheel: (rolling radius [m], inertia per wheel [kg·m²]).
+    /// The driver model's wheel: (rolling radius \[m\], inertia per wheel [kg·m²]).
     pub fn planning_wheel(&self) -> (f64, f64) {
         let r = match self.wheel_rolling_radius_mm {
             Some(r) => r / 1000.0,
@@ -284,12 +284,12 @@ impl TruckSpec {
         )
     }
 
-    /// Rear toe [deg]: the given value or front toe / 4 (thesis).
+    /// Rear toe \[deg\]: the given value or front toe / 4 (thesis).
     pub fn toe_rear(&self) -> f64 {
         self.toe_rear_deg.unwrap_or(self.toe_front_deg / 4.0)
     }
 
-    /// Centre of gravity of `payload_kg` behind the front axle [m] for the load type.
+    /// Centre of gravity of `payload_kg` behind the front axle \[m\] for the load type.
     pub fn payload_cog_x_m(&self, payload_kg: f64, load: LoadType) -> f64 {
         let mid = 0.5 * (self.platform_start_x_m + self.platform_end_x_m);
         match load {
@@ -324,15 +324,15 @@ impl TruckSpec {
 /// Static axle loads of a loaded truck on level ground.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AxleLoads {
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub mass_kg: f64,
-    /// Centre of gravity behind the front axle [m].
+    /// Centre of gravity behind the front axle \[m\].
     pub cog_x_m: f64,
-    /// Centre-of-gravity height [m].
+    /// Centre-of-gravity height \[m\].
     pub cog_height_m: f64,
-    /// Front axle load [N].
+    /// Front axle load \[N\].
     pub front_n: f64,
-    /// Rear axle load [N].
+    /// Rear axle load \[N\].
     pub rear_n: f64,
 }
 
@@ -354,7 +354,7 @@ pub struct TruckTables {
     pub driveline: crate::drive::Driveline,
     /// The tabulated fuel-optimal choice (fuel-optimal strategy only).
     pub optimal: Option<crate::drive::OptimalTable>,
-    /// Maximum tractive force at the planning wheel [N] vs speed [m/s]: best gear at full load.
+    /// Maximum tractive force at the planning wheel \[N\] vs speed [m/s]: best gear at full load.
     pub max_traction: Curve,
 }
 
@@ -431,7 +431,8 @@ impl Truck {
             ShiftStrategy::FuelOptimal => Some(crate::drive::OptimalTable::new(&driveline)),
             ShiftStrategy::Thesis => None,
         };
-        let max_traction = max_traction_curve(&self.spec, &self.engine, self.spec.planning_wheel().0)?;
+        let max_traction =
+            max_traction_curve(&self.spec, &self.engine, self.spec.planning_wheel().0)?;
         let t = std::sync::Arc::new(TruckTables {
             driveline,
             optimal,
@@ -441,7 +442,7 @@ impl Truck {
     }
 }
 
-/// Maximum tractive force at the wheels [N] vs speed [m/s] (0–40 m/s every 0.2 m/s): the best
+/// Maximum tractive force at the wheels \[N\] vs speed [m/s] (0–40 m/s every 0.2 m/s): the best
 /// gear at full load, with the driveline's efficiency.
 pub fn max_traction_curve(truck: &TruckSpec, engine: &Engine, radius_m: f64) -> Result<Curve> {
     let p = &truck.powertrain;

@@ -33,37 +33,37 @@ pub struct TyreSpec {
     /// Size designation like `315/70 R22.5`; fills the diameter, width and rim when those are absent.
     #[serde(default)]
     pub size: Option<String>,
-    /// Inflation pressure (cold) [kPa].
+    /// Inflation pressure (cold) \[kPa\].
     pub pressure_kpa: f64,
-    /// Outer diameter [mm] (from `size` when absent).
+    /// Outer diameter \[mm\] (from `size` when absent).
     #[serde(default)]
     pub diameter_mm: Option<f64>,
-    /// Section width [mm] (from `size` when absent).
+    /// Section width \[mm\] (from `size` when absent).
     #[serde(default)]
     pub width_mm: Option<f64>,
-    /// Rim diameter [inch] (from `size` when absent).
+    /// Rim diameter \[inch\] (from `size` when absent).
     #[serde(default)]
     pub rim_diameter_in: Option<f64>,
-    /// New tread (groove) depth [mm].
+    /// New tread (groove) depth \[mm\].
     pub tread_depth_mm: f64,
-    /// Current groove depth [mm] the RRC surrogate sees; default: the new tread depth.
+    /// Current groove depth \[mm\] the RRC surrogate sees; default: the new tread depth.
     #[serde(default)]
     pub groove_depth_mm: Option<f64>,
-    /// Minimum (legal or retread) depth [mm]; usable depth = new − minimum.
+    /// Minimum (legal or retread) depth \[mm\]; usable depth = new − minimum.
     #[serde(default = "default_min_depth")]
     pub min_tread_depth_mm: f64,
-    /// Price of one tyre [currency].
+    /// Price of one tyre \[currency\].
     pub price: f64,
     /// Declared (label) RRC [kg/t = N/kN] at the ISO 28580 load, for the declared-RRC model.
     #[serde(default)]
     pub declared_rrc_kg_per_t: Option<f64>,
-    /// ISO 28580 test load [N] (85 % of the load-index load); default 31 300 N (VECTO, 315/70 R22.5).
+    /// ISO 28580 test load \[N\] (85 % of the load-index load); default 31 300 N (VECTO, 315/70 R22.5).
     #[serde(default)]
     pub fz_iso_n: Option<f64>,
     /// Rotational inertia of tyre + wheel [kg·m²]; default 14.9 (VECTO `Wheels.csv`, 315/70 R22.5).
     #[serde(default)]
     pub wheel_inertia_kg_m2: Option<f64>,
-    /// Rolling (dynamic) radius [mm]; default D·3.03/(2π) (VECTO).
+    /// Rolling (dynamic) radius \[mm\]; default D·3.03/(2π) (VECTO).
     #[serde(default)]
     pub rolling_radius_mm: Option<f64>,
     /// Which RRC model this tyre uses; default: the run's choice.
@@ -123,7 +123,7 @@ impl Default for TyreSpec {
     }
 }
 
-/// Default ISO 28580 test load [N] when a tyre gives none (VECTO, 315/70 R22.5).
+/// Default ISO 28580 test load \[N\] when a tyre gives none (VECTO, 315/70 R22.5).
 pub const DEFAULT_FZ_ISO_N: f64 = 31_300.0;
 /// Default tyre + wheel inertia [kg·m²] (VECTO `Wheels.csv`, 315/70 R22.5).
 pub const DEFAULT_WHEEL_INERTIA_KG_M2: f64 = 14.9;
@@ -131,21 +131,21 @@ pub const DEFAULT_WHEEL_INERTIA_KG_M2: f64 = 14.9;
 /// A tyre's geometry after the size string and defaults are resolved (SI-friendly units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TyreGeometry {
-    /// Outer diameter [mm].
+    /// Outer diameter \[mm\].
     pub diameter_mm: f64,
-    /// Section width [mm].
+    /// Section width \[mm\].
     pub width_mm: f64,
-    /// Rim diameter [inch].
+    /// Rim diameter \[inch\].
     pub rim_diameter_in: f64,
-    /// Rolling radius [m].
+    /// Rolling radius \[m\].
     pub rolling_radius_m: f64,
-    /// Groove depth seen by the RRC [mm].
+    /// Groove depth seen by the RRC \[mm\].
     pub groove_mm: f64,
     /// Tyre + wheel inertia [kg·m²].
     pub inertia_kg_m2: f64,
 }
 
-/// VECTO's dynamic rolling radius [m] of a tyre of outer diameter `diameter_mm` [mm]:
+/// VECTO's dynamic rolling radius \[m\] of a tyre of outer diameter `diameter_mm` \[mm\]:
 /// D·F/(2π) with F = [`VECTO_ROLLING_FACTOR`].
 pub fn vecto_rolling_radius_m(diameter_mm: f64) -> f64 {
     diameter_mm * VECTO_ROLLING_FACTOR / (2.0 * std::f64::consts::PI) / 1000.0
@@ -165,7 +165,7 @@ pub enum TyreRrc {
     Declared {
         /// Label RRC at the ISO 28580 load [-] (kg/t / 1000).
         rrc_iso: f64,
-        /// ISO 28580 test load [N].
+        /// ISO 28580 test load \[N\].
         fz_iso_n: f64,
     },
 }

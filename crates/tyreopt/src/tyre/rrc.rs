@@ -41,7 +41,7 @@ impl std::str::FromStr for RrcChoice {
     }
 }
 
-/// Declared RRC [-] at a per-tyre load [N]: `rrc_iso · (Fz / Fz_iso)^(β−1)`, β = 0.9 (VECTO).
+/// Declared RRC [-] at a per-tyre load \[N\]: `rrc_iso · (Fz / Fz_iso)^(β−1)`, β = 0.9 (VECTO).
 #[inline]
 pub fn declared_rrc(rrc_iso: f64, fz_iso_n: f64, load_per_tyre_n: f64) -> f64 {
     rrc_iso * (load_per_tyre_n / fz_iso_n).powf(VECTO_RRC_BETA - 1.0)

@@ -3,7 +3,6 @@
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
-
 /// A metric tyre size such as `315/70 R22.5`, with the outer diameter it implies.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TyreSize {
@@ -73,7 +72,6 @@ pub fn parse_tyre_size(s: &str) -> Result<TyreSize> {
         diameter_mm: nominal_diameter_mm(width_mm, aspect_pct, rim_in),
     })
 }
-
 
 #[cfg(test)]
 mod tests {

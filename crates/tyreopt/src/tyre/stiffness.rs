@@ -1,8 +1,8 @@
 //! Tyre stiffness and grip: vertical stiffness, cornering stiffness, longitudinal slip stiffness
 //! and peak friction, as small pure functions of the tyre's design parameters and its load.
 //!
-//! Every function takes plain numbers (pressure [kPa], section width [mm], outer diameter [mm],
-//! groove depth [mm], vertical load [N]) plus a coefficient struct with documented defaults, so
+//! Every function takes plain numbers (pressure \[kPa\], section width \[mm\], outer diameter \[mm\],
+//! groove depth \[mm\], vertical load \[N\]) plus a coefficient struct with documented defaults, so
 //! the caller can fill them from any tyre representation. Inputs are validated (finite, positive
 //! where required) and an [`Error::Invalid`] names the offending argument.
 //!
@@ -80,7 +80,7 @@ pub fn vertical_stiffness_n_per_m(
 /// - shape `p2 = 2.46`: fitted here to the Goodyear 335/65R22.5 6.5-bar MF values of
 ///   PHYSICS-NOTES §6.1 (Kyα = 111.6 / 199.4 / 254.0 kN/rad at 0.5 / 1 / 1.5 · Fz0) — the ratios
 ///   fix p2 = 2.459, and with p1 = 9.56, Fz0 = 29.9 kN all three points are reproduced within
-///   0.1 % [D];
+///   0.1 % \[D\];
 /// - `p1 = 8.6`: makes the coefficient Cα/Fz = 6.0 /rad at Fz = Fz0 and the reference
 ///   pressure/width, inside the 5.5–8 /rad band at nominal load [V2, §6.1] and close to the TMeasy
 ///   truck guess 5.95 /rad;
@@ -90,7 +90,7 @@ pub fn vertical_stiffness_n_per_m(
 ///   16.9 kN: 190.4 at 2.7 bar vs 124.8, exponent −0.48) [D from V1 data]. So a_p < 0: softer
 ///   tyres corner stiffer in this model;
 /// - `a_w = +0.5`: wider tyres are stiffer (direction from common tyre knowledge); the magnitude
-///   is an assumption [U] — no source for the exponent was found.
+///   is an assumption \[U\] — no source for the exponent was found.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CorneringParams {
@@ -98,11 +98,11 @@ pub struct CorneringParams {
     pub p1_per_rad: f64,
     /// Load at which the stiffness peaks, in units of Fz0 [-], > 0 (MF PKY2).
     pub p2: f64,
-    /// Nominal load Fz0 [N], > 0.
+    /// Nominal load Fz0 \[N\], > 0.
     pub fz0_n: f64,
-    /// Reference inflation pressure [kPa], > 0.
+    /// Reference inflation pressure \[kPa\], > 0.
     pub pressure_ref_kpa: f64,
-    /// Reference section width [mm], > 0.
+    /// Reference section width \[mm\], > 0.
     pub width_ref_mm: f64,
     /// Pressure exponent a_p [-] (negative: lower pressure → stiffer at equal load).
     pub pressure_exponent: f64,
@@ -137,7 +137,7 @@ impl CorneringParams {
     }
 }
 
-/// Cornering stiffness of one tyre [N/rad] at vertical load `fz_n` [N] (see [`CorneringParams`]
+/// Cornering stiffness of one tyre [N/rad] at vertical load `fz_n` \[N\] (see [`CorneringParams`]
 /// for the law and its sources). Degressive in load: it rises with Fz up to Fz = p2·Fz0 and falls
 /// beyond. `fz_n` must be finite and >= 0 (0 gives 0); pressure and width finite and > 0.
 pub fn cornering_stiffness_n_per_rad(
@@ -173,7 +173,7 @@ fn cornering_stiffness_unchecked(
 }
 
 /// Cornering stiffness of one axle [N/rad]: `tyre_count` identical tyres sharing `axle_load_n`
-/// [N] equally, each at its own load (so twin tyres at half the load each are relatively stiffer,
+/// \[N\] equally, each at its own load (so twin tyres at half the load each are relatively stiffer,
 /// the degressive law). `tyre_count` >= 1.
 pub fn axle_cornering_stiffness_n_per_rad(
     axle_load_n: f64,
@@ -196,7 +196,7 @@ pub fn axle_cornering_stiffness_n_per_rad(
 /// Coefficients of the longitudinal slip stiffness `Cx = k · Fz · (p/p_ref)^a_p` [N per unit
 /// slip] (PHYSICS-NOTES §6.2).
 ///
-/// Default `k = 10` per unit slip [U]: the sources span 6.3 (Goodyear MF, 6.5 bar) to 17.7
+/// Default `k = 10` per unit slip \[U\]: the sources span 6.3 (Goodyear MF, 6.5 bar) to 17.7
 /// (TMeasy truck guess) × Fz; 10 is close to their geometric mean (10.6). Default `a_p = −0.37`:
 /// the Goodyear fits give 6.3 / 7.1 / 8.6 × Fz at 6.5 / 4.8 / 2.7 bar (at each pressure's
 /// nominal load), i.e. exponents −0.39 and −0.35 [D from V1 data]. Reference pressure 900 kPa.
@@ -205,7 +205,7 @@ pub fn axle_cornering_stiffness_n_per_rad(
 pub struct SlipStiffnessParams {
     /// Slip stiffness per unit vertical load at the reference pressure [1 per unit slip], > 0.
     pub coefficient_per_unit_slip: f64,
-    /// Reference inflation pressure [kPa], > 0.
+    /// Reference inflation pressure \[kPa\], > 0.
     pub pressure_ref_kpa: f64,
     /// Pressure exponent [-] (negative: lower pressure → stiffer per unit load).
     pub pressure_exponent: f64,
@@ -221,8 +221,8 @@ impl Default for SlipStiffnessParams {
     }
 }
 
-/// Longitudinal slip stiffness of one tyre [N per unit slip] at vertical load `fz_n` [N] >= 0
-/// and pressure [kPa] > 0 (see [`SlipStiffnessParams`]).
+/// Longitudinal slip stiffness of one tyre [N per unit slip] at vertical load `fz_n` \[N\] >= 0
+/// and pressure \[kPa\] > 0 (see [`SlipStiffnessParams`]).
 pub fn longitudinal_slip_stiffness_n(
     fz_n: f64,
     pressure_kpa: f64,
@@ -261,17 +261,17 @@ pub enum Surface {
 ///
 /// - `mu0_dry = 0.80`: dry asphalt, truck tyres 0.75–0.9 [V2, PHYSICS-NOTES §6.3]; TMeasy's
 ///   default μ0 is 0.8.
-/// - `mu0_wet = 0.50`: wet asphalt with full tread [U] — no source in PHYSICS-NOTES; a common
+/// - `mu0_wet = 0.50`: wet asphalt with full tread \[U\] — no source in PHYSICS-NOTES; a common
 ///   engineering value (about 60 % of dry).
 /// - `load_sensitivity = 0.15` per Fz0: TMeasy truck guess μx 0.885 at pn and 0.748 at 2pn
 ///   gives 0.155 [V1, §6.3].
 /// - `fz0_n = 30 kN` nominal load.
 /// - floor 0.5 of the load factor (reached only above Fz = (1 + 0.5/k)·Fz0 ≈ 4.3·Fz0 with the
 ///   defaults) keeps μ positive for any load.
-/// - tread: wet grip falls as the tread wears (MIRA/BRMA 2003 [V1]); no quantitative law was
-///   found [U], so wet μ is scaled by `1 − wet_worn_loss · (1 − min(d/d_ref, 1))`, default loss
+/// - tread: wet grip falls as the tread wears (MIRA/BRMA 2003 \[V1\]); no quantitative law was
+///   found \[U\], so wet μ is scaled by `1 − wet_worn_loss · (1 − min(d/d_ref, 1))`, default loss
 ///   0.3 at d = 0 and d_ref = 8 mm (full wet grip at 8 mm and deeper). Dry: no tread effect (dry
-///   grip changes little with wear [U]).
+///   grip changes little with wear \[U\]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FrictionParams {
@@ -281,9 +281,9 @@ pub struct FrictionParams {
     pub mu0_wet: f64,
     /// Load sensitivity k [-] (relative fall of μ per Fz0 of extra load), >= 0.
     pub load_sensitivity: f64,
-    /// Nominal load Fz0 [N], > 0.
+    /// Nominal load Fz0 \[N\], > 0.
     pub fz0_n: f64,
-    /// Groove depth from which wet grip is complete [mm], > 0.
+    /// Groove depth from which wet grip is complete \[mm\], > 0.
     pub wet_groove_ref_mm: f64,
     /// Relative wet grip lost at zero groove depth [-], in [0, 1).
     pub wet_worn_loss: f64,
@@ -323,8 +323,8 @@ impl FrictionParams {
 /// Lowest value of the load factor `1 − k·(Fz/Fz0 − 1)` (see [`FrictionParams`]).
 pub const FRICTION_LOAD_FACTOR_FLOOR: f64 = 0.5;
 
-/// Peak friction coefficient μ [-] of one tyre at vertical load `fz_n` [N] >= 0, groove depth
-/// `groove_mm` [mm] >= 0, on `surface` (law and sources in [`FrictionParams`]).
+/// Peak friction coefficient μ [-] of one tyre at vertical load `fz_n` \[N\] >= 0, groove depth
+/// `groove_mm` \[mm\] >= 0, on `surface` (law and sources in [`FrictionParams`]).
 pub fn peak_friction(
     fz_n: f64,
     groove_mm: f64,

@@ -358,7 +358,7 @@ impl WearModel {
     }
 
     /// The speed-only part of [`WearModel::rate`]: (K·10⁻⁶·temperature/pattern factor [mm/J],
-    /// surface temperature rise [K]). The drive loop tabulates these over speed once per
+    /// surface temperature rise \[K\]). The drive loop tabulates these over speed once per
     /// fitment so the per-step cost has no `powf`.
     #[inline]
     pub fn speed_terms(&self, speed_mps: f64) -> (f64, f64) {

@@ -60,7 +60,7 @@ pub struct LinearModel {
 /// Undamped modes of a [`LinearModel`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
-    /// Natural frequencies [Hz], ascending.
+    /// Natural frequencies \[Hz\], ascending.
     pub natural_frequencies_hz: Vec<f64>,
     /// Modal damping ratios [-] in the same order (`φᵀCφ/(2ω)`, mass-normalised φ; exact for
     /// proportional damping, an estimate otherwise).
@@ -481,9 +481,9 @@ impl LinearModel {
 /// (build once, reuse for every evaluation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RideGrid {
-    /// Node frequencies [Hz], ascending.
+    /// Node frequencies \[Hz\], ascending.
     pub f_hz: Vec<f64>,
-    /// Quadrature weights [Hz] (∫ F df ≈ Σ weight_i·F(f_i)).
+    /// Quadrature weights \[Hz\] (∫ F df ≈ Σ weight_i·F(f_i)).
     pub weight: Vec<f64>,
     /// Wk(f_i)² [-].
     pub wk2: Vec<f64>,

@@ -28,7 +28,7 @@
 //!
 //! Comfort label: ISO 2631-1 Annex C bands overlap (PHYSICS-NOTES §1.3); we switch to the worse
 //! label as soon as a_w enters the next band, i.e. cut points 0.315 / 0.5 / 0.8 / 1.25 / 2.0 m/s²
-//! (the simplified cut points of an independent code copy, [V1]). Limit default 0.5 m/s² (EU
+//! (the simplified cut points of an independent code copy, \[V1\]). Limit default 0.5 m/s² (EU
 //! 2002/44/EC daily exposure action value), `ok = a_w <= limit`.
 
 pub mod chain;
@@ -44,22 +44,22 @@ pub use chain::{LinearModel, Modes, RideGrid};
 pub use road::{RoadClass, RoadRoughness};
 pub use wk::wk_weight;
 
-/// Seat and cab parameters (shared by both models). Defaults are plausibility values [U] from
+/// Seat and cab parameters (shared by both models). Defaults are plausibility values \[U\] from
 /// PHYSICS-NOTES §3 (no open source tabulates truck cab or seat data).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CabSeatParams {
-    /// Seat frame + effective driver mass [kg] (default 100; range 80–120 [U]).
+    /// Seat frame + effective driver mass \[kg\] (default 100; range 80–120 \[U\]).
     pub seat_mass_kg: f64,
-    /// Air-seat suspension stiffness [N/m] (default 7 000; 4–10 kN/m [U]).
+    /// Air-seat suspension stiffness [N/m] (default 7 000; 4–10 kN/m \[U\]).
     pub seat_k_n_per_m: f64,
-    /// Air-seat damping [N·s/m] (default 800; 0.3–1.5 kN·s/m [U]).
+    /// Air-seat damping [N·s/m] (default 800; 0.3–1.5 kN·s/m \[U\]).
     pub seat_c_ns_per_m: f64,
-    /// Cab mass [kg] (default 1 100; day to sleeper cab 800–1 500 [U]).
+    /// Cab mass \[kg\] (default 1 100; day to sleeper cab 800–1 500 \[U\]).
     pub cab_mass_kg: f64,
-    /// Cab suspension, 4-point total vertical stiffness [N/m] (default 120 000; 60–200 kN/m [U]).
+    /// Cab suspension, 4-point total vertical stiffness [N/m] (default 120 000; 60–200 kN/m \[U\]).
     pub cab_mount_k_n_per_m: f64,
-    /// Cab suspension total damping [N·s/m] (default 6 000; 3–10 kN·s/m [U]).
+    /// Cab suspension total damping [N·s/m] (default 6 000; 3–10 kN·s/m \[U\]).
     pub cab_mount_c_ns_per_m: f64,
 }
 
@@ -80,13 +80,13 @@ impl Default for CabSeatParams {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxleRideParams {
-    /// Unsprung mass of the axle with wheels and tyres [kg], > 0 (steer axle ≈ 700 [V1 Chrono
+    /// Unsprung mass of the axle with wheels and tyres \[kg\], > 0 (steer axle ≈ 700 [V1 Chrono
     /// Kraz ≈ 756 kg without wheels; range 500–800 U]).
     pub axle_mass_kg: f64,
-    /// Suspension stiffness, both sides [N/m], > 0 (front leaf default 400 000 [U]: between the
-    /// HVE ride rate 2×197 kN/m [V1] and Chrono Kraz 2×592 kN/m [V1]).
+    /// Suspension stiffness, both sides [N/m], > 0 (front leaf default 400 000 \[U\]: between the
+    /// HVE ride rate 2×197 kN/m \[V1\] and Chrono Kraz 2×592 kN/m \[V1\]).
     pub suspension_k_n_per_m: f64,
-    /// Suspension damping, both sides [N·s/m], >= 0 (front default 25 000 [U]).
+    /// Suspension damping, both sides [N·s/m], >= 0 (front default 25 000 \[U\]).
     pub suspension_c_ns_per_m: f64,
     /// Vertical stiffness of one tyre [N/m], > 0 (from
     /// [`crate::tyre::stiffness::vertical_stiffness_n_per_m`]).
@@ -105,20 +105,20 @@ fn default_tyre_c() -> f64 {
 
 /// Default damping of one tyre [N·s/m] (see [`AxleRideParams::tyre_c_ns_per_m`]).
 pub const DEFAULT_TYRE_C_NS_PER_M: f64 = 500.0;
-/// Default front (steer) axle unsprung mass [kg].
+/// Default front (steer) axle unsprung mass \[kg\].
 pub const DEFAULT_FRONT_AXLE_MASS_KG: f64 = 700.0;
 /// Default front suspension stiffness, both sides [N/m].
 pub const DEFAULT_FRONT_SUSPENSION_K_N_PER_M: f64 = 400_000.0;
 /// Default front suspension damping, both sides [N·s/m].
 pub const DEFAULT_FRONT_SUSPENSION_C_NS_PER_M: f64 = 25_000.0;
-/// Default rear (drive) axle unsprung mass [kg] [U: drive axle with twin wheels, 900–1 300].
+/// Default rear (drive) axle unsprung mass \[kg\] [U: drive axle with twin wheels, 900–1 300].
 pub const DEFAULT_REAR_AXLE_MASS_KG: f64 = 1_100.0;
-/// Default rear air suspension stiffness, both sides [N/m] [U].
+/// Default rear air suspension stiffness, both sides [N/m] \[U\].
 pub const DEFAULT_REAR_SUSPENSION_K_N_PER_M: f64 = 500_000.0;
-/// Default rear suspension damping, both sides [N·s/m] [U].
+/// Default rear suspension damping, both sides [N·s/m] \[U\].
 pub const DEFAULT_REAR_SUSPENSION_C_NS_PER_M: f64 = 30_000.0;
-/// Lowest frame share accepted by [`frame_share_mass_kg`] [kg] (engine and frame over the front
-/// axle weigh more than this on any rigid truck; a floor against unphysical inputs) [U].
+/// Lowest frame share accepted by [`frame_share_mass_kg`] \[kg\] (engine and frame over the front
+/// axle weigh more than this on any rigid truck; a floor against unphysical inputs) \[U\].
 pub const MIN_FRAME_SHARE_KG: f64 = 500.0;
 
 impl AxleRideParams {
@@ -166,7 +166,7 @@ pub struct QuarterTruckParams {
     /// Seat and cab.
     #[serde(default)]
     pub cab_seat: CabSeatParams,
-    /// Frame/body share on the front suspension [kg], > 0 (see [`frame_share_mass_kg`]).
+    /// Frame/body share on the front suspension \[kg\], > 0 (see [`frame_share_mass_kg`]).
     pub frame_share_mass_kg: f64,
     /// Front axle, suspension and tyres.
     pub front: AxleRideParams,
@@ -179,16 +179,16 @@ pub struct HalfTruckParams {
     /// Seat and cab.
     #[serde(default)]
     pub cab_seat: CabSeatParams,
-    /// Sprung body mass without cab and seat [kg], > 0.
+    /// Sprung body mass without cab and seat \[kg\], > 0.
     pub body_mass_kg: f64,
-    /// Body CoG distance behind the front axle [m], in [0, wheelbase].
+    /// Body CoG distance behind the front axle \[m\], in [0, wheelbase].
     pub body_cog_x_from_front_m: f64,
     /// Body pitch inertia about its CoG [kg·m²], > 0 (e.g. m·r² with r ≈ 0.3–0.4 × wheelbase
-    /// [U]).
+    /// \[U\]).
     pub body_pitch_inertia_kg_m2: f64,
-    /// Cab mount (cab CoG) position behind the front axle [m] (negative = ahead of it).
+    /// Cab mount (cab CoG) position behind the front axle \[m\] (negative = ahead of it).
     pub cab_x_from_front_m: f64,
-    /// Wheelbase [m], > 0.
+    /// Wheelbase \[m\], > 0.
     pub wheelbase_m: f64,
     /// Front axle.
     pub front: AxleRideParams,
@@ -210,9 +210,9 @@ pub enum RideModel {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RideSettings {
-    /// Lower band edge [Hz] (default 0.5, ISO 2631-1).
+    /// Lower band edge \[Hz\] (default 0.5, ISO 2631-1).
     pub f_min_hz: f64,
-    /// Upper band edge [Hz] (default 80, ISO 2631-1).
+    /// Upper band edge \[Hz\] (default 80, ISO 2631-1).
     pub f_max_hz: f64,
     /// Equal steps in ln f (even; default 80).
     pub intervals: usize,
@@ -292,7 +292,7 @@ pub struct SpeedBin {
 pub struct RideResult {
     /// Wk-weighted r.m.s. seat acceleration [m/s²].
     pub aw_rms_m_s2: f64,
-    /// Undamped natural frequencies [Hz], ascending.
+    /// Undamped natural frequencies \[Hz\], ascending.
     pub natural_frequencies_hz: Vec<f64>,
     /// Modal damping ratios [-] in the same order.
     pub modal_damping_ratios: Vec<f64>,
@@ -305,8 +305,8 @@ pub struct RideResult {
     pub ok: bool,
 }
 
-/// Frame/body share over the front suspension [kg] for the quarter model: the static front axle
-/// load [N] / g minus the front unsprung mass, the cab and the seat, floored at
+/// Frame/body share over the front suspension \[kg\] for the quarter model: the static front axle
+/// load \[N\] / g minus the front unsprung mass, the cab and the seat, floored at
 /// [`MIN_FRAME_SHARE_KG`]. Grows with payload carried by the front axle.
 pub fn frame_share_mass_kg(
     front_axle_load_n: f64,
@@ -324,8 +324,8 @@ pub fn frame_share_mass_kg(
     )
 }
 
-/// Body mass [kg] and body CoG position behind the front axle [m] for the half model, from the
-/// static axle loads [N]: sprung mass at each axle = load/g − unsprung mass; the body is the
+/// Body mass \[kg\] and body CoG position behind the front axle \[m\] for the half model, from the
+/// static axle loads \[N\]: sprung mass at each axle = load/g − unsprung mass; the body is the
 /// sprung total minus cab and seat (placed at `cab_x_from_front_m`). Errors if the body mass
 /// would be < [`MIN_FRAME_SHARE_KG`] or its CoG falls outside the wheelbase.
 pub fn half_truck_body(

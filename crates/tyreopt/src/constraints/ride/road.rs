@@ -5,7 +5,7 @@
 //! one-sided (Rill, OpenCRG `simplePSD.m`). At speed v [m/s] the one-sided temporal PSD in m²/Hz
 //! is `G(f) = 2π·Φ(2π·f/v)/v` (variance conserved, f = v·Ω/2π).
 //!
-//! [U] PHYSICS-NOTES §2.2: Jacobson's compendium (the thesis's source) could not be read; if it
+//! \[U\] PHYSICS-NOTES §2.2: Jacobson's compendium (the thesis's source) could not be read; if it
 //! defines Φ two-sided or over cycles/m, Φ0 shifts by 2 or 2π. The thesis's classes map to ISO
 //! 8608 A/B/C/D (w = 2).
 
@@ -34,7 +34,7 @@ pub enum RoadClass {
 }
 
 impl RoadClass {
-    /// Φ0 [m³] of the class (thesis Table 2).
+    /// Φ0 \[m³\] of the class (thesis Table 2).
     pub fn phi0_m3(self) -> f64 {
         match self {
             RoadClass::Good => 1e-6,
@@ -49,7 +49,7 @@ impl RoadClass {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RoadRoughness {
-    /// Φ0 [m³] at Ω0 = 1 rad/m, > 0.
+    /// Φ0 \[m³\] at Ω0 = 1 rad/m, > 0.
     pub phi0_m3: f64,
     /// Waviness w [-], > 0 (2 = ISO 8608 standard road; typical 1.7–3.3).
     #[serde(default = "default_waviness")]
@@ -75,7 +75,7 @@ impl RoadRoughness {
         check_positive("road.waviness", self.waviness)
     }
 
-    /// One-sided spatial PSD Φ(Ω) [m³] at `omega_rad_per_m` > 0.
+    /// One-sided spatial PSD Φ(Ω) \[m³\] at `omega_rad_per_m` > 0.
     pub fn spatial_psd_m3(&self, omega_rad_per_m: f64) -> f64 {
         let x = omega_rad_per_m / OMEGA0_RAD_PER_M;
         if self.waviness == 2.0 {
@@ -97,7 +97,7 @@ impl FromStr for RoadRoughness {
     type Err = Error;
 
     /// Parse `good`, `normal`, `bad`, `very-bad` (case-insensitive, `_` accepted for `-`) or a
-    /// number Φ0 [m³] > 0 such as `5e-6`; waviness 2.
+    /// number Φ0 \[m³\] > 0 such as `5e-6`; waviness 2.
     fn from_str(s: &str) -> Result<Self> {
         let t = s.trim().to_ascii_lowercase().replace('_', "-");
         let class = match t.as_str() {

@@ -1,5 +1,5 @@
 //! ISO 2631-1 frequency weighting Wk (vertical, seated), from the analog filter definition of
-//! ISO 8041 / ISO 2631-1 Annex A (PHYSICS-NOTES §1.1, [V2]).
+//! ISO 8041 / ISO 2631-1 Annex A (PHYSICS-NOTES §1.1, \[V2\]).
 //!
 //! With `s = j·2πf` and `ωi = 2π·fi`, Wk(f) = |Hh·Hl·Ht·Hs| where
 //!
@@ -13,26 +13,26 @@
 use num_complex::Complex64;
 use std::f64::consts::{PI, SQRT_2};
 
-/// High-pass band limit f1 [Hz].
+/// High-pass band limit f1 \[Hz\].
 pub const F1_HZ: f64 = 0.4;
-/// Low-pass band limit f2 [Hz].
+/// Low-pass band limit f2 \[Hz\].
 pub const F2_HZ: f64 = 100.0;
-/// a–v transition f3 [Hz].
+/// a–v transition f3 \[Hz\].
 pub const F3_HZ: f64 = 12.5;
-/// a–v transition f4 [Hz].
+/// a–v transition f4 \[Hz\].
 pub const F4_HZ: f64 = 12.5;
 /// a–v transition quality factor Q4 [-].
 pub const Q4: f64 = 0.63;
-/// Upward step f5 [Hz].
+/// Upward step f5 \[Hz\].
 pub const F5_HZ: f64 = 2.37;
 /// Upward step Q5 [-].
 pub const Q5: f64 = 0.91;
-/// Upward step f6 [Hz].
+/// Upward step f6 \[Hz\].
 pub const F6_HZ: f64 = 3.35;
 /// Upward step Q6 [-].
 pub const Q6: f64 = 0.91;
 
-/// Complex Wk transfer function at frequency `f_hz` [Hz] (gain K = 1).
+/// Complex Wk transfer function at frequency `f_hz` \[Hz\] (gain K = 1).
 pub fn wk_complex(f_hz: f64) -> Complex64 {
     let s = Complex64::new(0.0, 2.0 * PI * f_hz);
     let w1 = 2.0 * PI * F1_HZ;
@@ -52,7 +52,7 @@ pub fn wk_complex(f_hz: f64) -> Complex64 {
     hh * hl * ht * hs
 }
 
-/// Wk weighting magnitude [-] at frequency `f_hz` [Hz] >= 0 (0 at DC; about 1.05 at its peak
+/// Wk weighting magnitude [-] at frequency `f_hz` \[Hz\] >= 0 (0 at DC; about 1.05 at its peak
 /// near 6 Hz). Defined for the ISO 2631-1 range 0.1–400 Hz, evaluable for any f >= 0.
 pub fn wk_weight(f_hz: f64) -> f64 {
     wk_complex(f_hz).norm()
