@@ -32,11 +32,13 @@ impl RrcSetup {
 /// The shipped surrogate, fitted once per process.
 pub fn embedded_surrogate() -> Result<Arc<RrcSurrogate>> {
     static S: OnceLock<std::result::Result<Arc<RrcSurrogate>, String>> = OnceLock::new();
-    S.get_or_init(|| {
-        RrcSurrogate::embedded()
-            .map(Arc::new)
-            .map_err(|e| e.to_string())
-    })
-    .clone()
-    .map_err(Error::Numerical)
+    if let Some(s) = S.get() {
+        return s.clone().map_err(Error::Numerical);
+    }
+    // Fit outside the lock: the fit uses rayon, and rayon workers waiting on a held OnceLock
+    // would leave no thread to run the fit's jobs (a deadlock).
+    let s = RrcSurrogate::embedded()
+        .map(Arc::new)
+        .map_err(|e| e.to_string());
+    S.get_or_init(|| s).clone().map_err(Error::Numerical)
 }
