@@ -5,12 +5,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 use tyreopt::constraints::ride::{
-    AxleRideParams, CabSeatParams, HalfTruckParams, QuarterTruckParams, RideGrid, RideModel,
-    RideSettings, RoadClass, RoadRoughness, frame_share_mass_kg, half_truck_body, ride_comfort,
+    HalfTruckParams, QuarterTruckParams, RideGrid, RideModel, RideSettings, RoadRoughness,
+    frame_share_mass_kg, half_truck_body, ride_comfort,
 };
 use tyreopt::constraints::{
     HandlingBand, HandlingParams, StartabilityParams, handling, startability,
 };
+use tyreopt::mission::road::RoadClass;
 use tyreopt::tyre::stiffness::{
     CorneringParams, FrictionParams, Surface, VerticalStiffnessParams,
     axle_cornering_stiffness_n_per_rad, vertical_stiffness_n_per_m,
@@ -66,10 +67,10 @@ fn all_three(
         band: HandlingBand::default(),
     })
     .unwrap();
-    let cs = CabSeatParams::default();
-    let front = AxleRideParams::default_front(kt);
+    let cs = tyreopt::model::ride_params::cab_seat(&Default::default());
+    let front = tyreopt::model::ride_params::front_axle(&Default::default(), kt, 2);
     let model = if half {
-        let rear = AxleRideParams::default_rear(kt);
+        let rear = tyreopt::model::ride_params::rear_axle(&Default::default(), kt, 4);
         let (body, xg) =
             half_truck_body(wf, wr, L_M, front.axle_mass_kg, rear.axle_mass_kg, &cs, 0.0).unwrap();
         RideModel::Half(HalfTruckParams {
@@ -91,7 +92,7 @@ fn all_three(
             front,
         })
     };
-    let road = RoadRoughness::from_class(RoadClass::Normal);
+    let road = RoadRoughness::from_phi0(RoadClass::Normal.phi0_m3());
     let r = ride_comfort(&model, &road, 80.0 / 3.6, grid, settings).unwrap();
     s.max_grade_pct + h.k_us_deg_per_g + r.aw_rms_m_s2
 }

@@ -8,13 +8,13 @@ use proptest::prelude::*;
 
 use tyreopt::Error;
 use tyreopt::constraints::ride::{
-    AxleRideParams, CabSeatParams, HalfTruckParams, LinearModel, QuarterTruckParams, RideGrid,
-    RideModel, RideSettings, RoadClass, RoadRoughness, frame_share_mass_kg, half_truck_body,
-    ride_comfort,
+    HalfTruckParams, LinearModel, QuarterTruckParams, RideGrid, RideModel, RideSettings,
+    RoadRoughness, frame_share_mass_kg, half_truck_body, ride_comfort,
 };
 use tyreopt::constraints::{
     HandlingBand, HandlingParams, StartLimit, StartabilityParams, handling, startability,
 };
+use tyreopt::mission::road::RoadClass;
 use tyreopt::tyre::stiffness::{
     CorneringParams, FrictionParams, Surface, VerticalStiffnessParams,
     axle_cornering_stiffness_n_per_rad, cornering_stiffness_n_per_rad, peak_friction,
@@ -41,8 +41,9 @@ fn tyre_k(pressure_kpa: f64) -> f64 {
 }
 
 fn quarter_params(front_t: f64, pressure_kpa: f64) -> QuarterTruckParams {
-    let cs = CabSeatParams::default();
-    let front = AxleRideParams::default_front(tyre_k(pressure_kpa));
+    let cs = tyreopt::model::ride_params::cab_seat(&Default::default());
+    let front =
+        tyreopt::model::ride_params::front_axle(&Default::default(), tyre_k(pressure_kpa), 2);
     let fs = frame_share_mass_kg(
         front_t * 1000.0 * G,
         front.axle_mass_kg,
@@ -62,9 +63,10 @@ fn quarter(front_t: f64, pressure_kpa: f64) -> RideModel {
 }
 
 fn half(loads_t: (f64, f64), pressure_kpa: f64, gyration_factor: f64) -> RideModel {
-    let cs = CabSeatParams::default();
-    let front = AxleRideParams::default_front(tyre_k(pressure_kpa));
-    let rear = AxleRideParams::default_rear(tyre_k(pressure_kpa));
+    let cs = tyreopt::model::ride_params::cab_seat(&Default::default());
+    let front =
+        tyreopt::model::ride_params::front_axle(&Default::default(), tyre_k(pressure_kpa), 2);
+    let rear = tyreopt::model::ride_params::rear_axle(&Default::default(), tyre_k(pressure_kpa), 4);
     let (body, xg) = half_truck_body(
         loads_t.0 * 1000.0 * G,
         loads_t.1 * 1000.0 * G,
@@ -128,7 +130,7 @@ fn aw_scales_exactly_with_sqrt_phi0() {
     for model in [quarter(FULL_T.0, 850.0), half(FULL_T, 850.0, 0.35)] {
         let good = aw(
             &model,
-            &RoadRoughness::from_class(RoadClass::Good),
+            &RoadRoughness::from_phi0(RoadClass::Good.phi0_m3()),
             V_MPS,
             &s,
         );
@@ -137,7 +139,12 @@ fn aw_scales_exactly_with_sqrt_phi0() {
             (RoadClass::Bad, 10.0),
             (RoadClass::VeryBad, 100.0),
         ] {
-            let a = aw(&model, &RoadRoughness::from_class(class), V_MPS, &s);
+            let a = aw(
+                &model,
+                &RoadRoughness::from_phi0(class.phi0_m3()),
+                V_MPS,
+                &s,
+            );
             assert_relative_eq!(a / good, ratio.sqrt(), max_relative = 1e-12);
         }
     }
@@ -170,7 +177,7 @@ fn aw_speed_power_law_for_quarter_model() {
 /// empty and full).
 #[test]
 fn default_grid_is_converged() {
-    let road = RoadRoughness::from_class(RoadClass::Normal);
+    let road = RoadRoughness::from_phi0(RoadClass::Normal.phi0_m3());
     let coarse = RideSettings::default();
     let fine = RideSettings {
         intervals: 20_000,
@@ -193,7 +200,7 @@ fn default_grid_is_converged() {
 #[test]
 fn ride_is_lower_fully_loaded_than_empty() {
     let s = RideSettings::default();
-    let road = RoadRoughness::from_class(RoadClass::Good);
+    let road = RoadRoughness::from_phi0(RoadClass::Good.phi0_m3());
     let (qe, qf) = (
         aw(&quarter(EMPTY_T.0, 850.0), &road, V_MPS, &s),
         aw(&quarter(FULL_T.0, 850.0), &road, V_MPS, &s),
@@ -212,11 +219,11 @@ fn ride_is_lower_fully_loaded_than_empty() {
 /// m·b/L, whatever the rear tyres.
 #[test]
 fn half_truck_with_unit_dynamic_index_equals_quarter_chain() {
-    let cs = CabSeatParams::default();
-    let front = AxleRideParams::default_front(tyre_k(850.0));
+    let cs = tyreopt::model::ride_params::cab_seat(&Default::default());
+    let front = tyreopt::model::ride_params::front_axle(&Default::default(), tyre_k(850.0), 2);
     let (m, l, xg) = (9_000.0, WHEELBASE_M, 2.4);
     let (a, b) = (xg, l - xg);
-    let road = RoadRoughness::from_class(RoadClass::Bad);
+    let road = RoadRoughness::from_phi0(RoadClass::Bad.phi0_m3());
     let s = RideSettings::default();
     let q = RideModel::Quarter(QuarterTruckParams {
         cab_seat: cs,
@@ -232,7 +239,7 @@ fn half_truck_with_unit_dynamic_index_equals_quarter_chain() {
             cab_x_from_front_m: 0.0,
             wheelbase_m: l,
             front,
-            rear: AxleRideParams::default_rear(rear_k),
+            rear: tyreopt::model::ride_params::rear_axle(&Default::default(), rear_k, 4),
         })
     };
     for rear_k in [0.6e6, 1.4e6] {
@@ -257,7 +264,7 @@ fn half_truck_with_unit_dynamic_index_equals_quarter_chain() {
 #[test]
 fn softer_tyres_lower_frame_vibration_and_raise_cornering_stiffness() {
     assert!(tyre_k(600.0) < tyre_k(900.0));
-    let road = RoadRoughness::from_class(RoadClass::Normal);
+    let road = RoadRoughness::from_phi0(RoadClass::Normal.phi0_m3());
     let grid = RideSettings::default().grid().unwrap();
     let frame_aw = |p| {
         let mut lin = quarter(EMPTY_T.0, p).linear_model().unwrap();
@@ -273,7 +280,7 @@ fn softer_tyres_lower_frame_vibration_and_raise_cornering_stiffness() {
 
 #[test]
 fn ride_rejects_bad_parameters_and_reports_undamped_models() {
-    let road = RoadRoughness::from_class(RoadClass::Good);
+    let road = RoadRoughness::from_phi0(RoadClass::Good.phi0_m3());
     let s = RideSettings::default();
     let g = s.grid().unwrap();
     let base = quarter_params(EMPTY_T.0, 850.0);

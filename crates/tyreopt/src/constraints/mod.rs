@@ -12,7 +12,6 @@ pub mod startability;
 pub use handling::{HandlingBand, HandlingParams, HandlingResult, handling};
 pub use ride::{
     AxleRideParams, CabSeatParams, ComfortLabel, HalfTruckParams, QuarterTruckParams, RideModel,
-    RideResult, RideSettings, RoadClass, RoadRoughness, SpeedBin, ride_comfort,
-    ride_comfort_histogram,
+    RideResult, RideSettings, RoadRoughness, SpeedBin, ride_comfort, ride_comfort_histogram,
 };
 pub use startability::{StartLimit, StartabilityParams, StartabilityResult, startability};

@@ -202,11 +202,10 @@ impl MissionSpec {
 
 /// The road roughness of a mission's `roughness` key: Φ0 [m³] at Ω0 = 1 rad/m.
 fn parse_roughness(s: &str) -> Result<f64> {
-    let r: crate::constraints::RoadRoughness = s.parse().map_err(|e: Error| match e {
+    road::roughness_phi0_m3(s).map_err(|e| match e {
         Error::Invalid { message, .. } => Error::invalid("mission.roughness", message),
         e => e,
-    })?;
-    Ok(r.phi0_m3)
+    })
 }
 
 /// A validated mission: a [`MissionSpec`] checked once, with its road profile and the driver's

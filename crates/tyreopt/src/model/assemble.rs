@@ -3,23 +3,13 @@
 //! stiffnesses come from the [`PreparedFitment`], never recomputed.
 
 use super::prepare::PreparedFitment;
-use crate::constraints::ride::{self, frame_share_mass_kg, half_truck_body};
+use super::ride_params::{cab_seat as cab_seat_params, front_axle, rear_axle};
+use crate::constraints::ride::{frame_share_mass_kg, half_truck_body};
 use crate::constraints::*;
 use crate::error::Result;
 use crate::mission::RideSpeed;
 use crate::report::{Constraints, HandlingReport, RideReport};
-use crate::truck::{CabSeat, RideModelKind};
-
-fn cab_seat_params(c: &CabSeat) -> CabSeatParams {
-    CabSeatParams {
-        seat_mass_kg: c.seat_mass_kg,
-        seat_k_n_per_m: c.seat_k_n_per_m,
-        seat_c_ns_per_m: c.seat_c_ns_per_m,
-        cab_mass_kg: c.cab_mass_kg,
-        cab_mount_k_n_per_m: c.cab_mount_k_n_per_m,
-        cab_mount_c_ns_per_m: c.cab_mount_c_ns_per_m,
-    }
-}
+use crate::truck::RideModelKind;
 
 /// The three constraints for one prepared fitment.
 pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
@@ -71,22 +61,8 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
     // Ride comfort: the tyres' vertical stiffness under the axle(s).
     let r = &t.ride;
     let cab_seat = cab_seat_params(&r.cab_seat);
-    let front = AxleRideParams {
-        axle_mass_kg: r.front_axle_mass_kg,
-        suspension_k_n_per_m: r.front_suspension_k_n_per_m,
-        suspension_c_ns_per_m: r.front_suspension_c_ns_per_m,
-        tyre_k_n_per_m: p.front.vertical_stiffness_n_per_m,
-        tyre_c_ns_per_m: ride::DEFAULT_TYRE_C_NS_PER_M,
-        tyre_count: t.tyres_front,
-    };
-    let rear = AxleRideParams {
-        axle_mass_kg: r.rear_axle_mass_kg,
-        suspension_k_n_per_m: r.rear_suspension_k_n_per_m,
-        suspension_c_ns_per_m: r.rear_suspension_c_ns_per_m,
-        tyre_k_n_per_m: p.rear.vertical_stiffness_n_per_m,
-        tyre_c_ns_per_m: ride::DEFAULT_TYRE_C_NS_PER_M,
-        tyre_count: t.tyres_rear,
-    };
+    let front = front_axle(r, p.front.vertical_stiffness_n_per_m, t.tyres_front);
+    let rear = rear_axle(r, p.rear.vertical_stiffness_n_per_m, t.tyres_rear);
     let model = match r.model {
         RideModelKind::Quarter => RideModel::Quarter(QuarterTruckParams {
             cab_seat,

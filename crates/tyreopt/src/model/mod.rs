@@ -17,6 +17,7 @@ mod check;
 mod compile;
 mod prepare;
 mod report;
+pub mod ride_params;
 
 pub use calibrate::{Axle, WearCalibration};
 pub use check::AxleRrcCheck;

@@ -1,6 +1,7 @@
 //! The truck: masses and geometry, axle loads for liquid and solid payload (thesis 3.1.1),
 //! the powertrain (gearbox, final drive, engine) and auxiliaries.
 
+pub mod driveline;
 pub mod engine;
 pub mod gearbox;
 pub mod ride;
@@ -351,9 +352,9 @@ pub struct Truck {
 #[derive(Debug)]
 pub struct TruckTables {
     /// Gearbox and engine operating-point logic.
-    pub driveline: crate::drive::Driveline,
+    pub driveline: driveline::Driveline,
     /// The tabulated fuel-optimal choice (fuel-optimal strategy only).
-    pub optimal: Option<crate::drive::OptimalTable>,
+    pub optimal: Option<driveline::OptimalTable>,
     /// Maximum tractive force at the planning wheel \[N\] vs speed [m/s]: best gear at full load.
     pub max_traction: Curve,
 }
@@ -422,13 +423,13 @@ impl Truck {
         if let Some(t) = self.tables.get() {
             return Ok(t.clone());
         }
-        let driveline = crate::drive::Driveline::new(
+        let driveline = driveline::Driveline::new(
             (*self.engine).clone(),
             &self.spec.powertrain,
             self.spec.aux_power_kw * 1000.0,
         );
         let optimal = match self.spec.powertrain.shift.strategy {
-            ShiftStrategy::FuelOptimal => Some(crate::drive::OptimalTable::new(&driveline)),
+            ShiftStrategy::FuelOptimal => Some(driveline::OptimalTable::new(&driveline)),
             ShiftStrategy::Thesis => None,
         };
         let max_traction =

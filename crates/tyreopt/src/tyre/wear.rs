@@ -377,10 +377,7 @@ impl WearModel {
         k_factor_mm_per_j: f64,
         rise_k: f64,
     ) -> WearRate {
-        let s_x = f_x_n / self.c_x_n;
-        let s_curve = self.curve_slip_per_v2k * speed_mps * speed_mps * curvature_per_m.abs();
-        let s_y_sq = self.toe_slip_sq + s_curve * s_curve;
-        let energy_n = self.c_x_n * s_x * s_x + self.c_alpha_n_per_rad * s_y_sq;
+        let (s_x, s_y_sq, energy_n) = self.slip_energy(speed_mps, f_x_n, curvature_per_m);
         WearRate {
             wear_mm_per_m: k_factor_mm_per_j * energy_n,
             surface_temp_c: self.ambient_c + rise_k,
@@ -402,11 +399,19 @@ impl WearModel {
         k_factor_mm_per_j: f64,
         rise_k: f64,
     ) -> (f64, f64) {
+        let (_, _, energy_n) = self.slip_energy(speed_mps, f_x_n, curvature_per_m);
+        (k_factor_mm_per_j * energy_n, self.ambient_c + rise_k)
+    }
+
+    /// (longitudinal slip [-], lateral slip² [-], slip energy per metre [N]) at a speed [m/s],
+    /// a longitudinal force [N] and a road curvature [1/m] (eqs 13–16, 25).
+    #[inline(always)]
+    fn slip_energy(&self, speed_mps: f64, f_x_n: f64, curvature_per_m: f64) -> (f64, f64, f64) {
         let s_x = f_x_n / self.c_x_n;
         let s_curve = self.curve_slip_per_v2k * speed_mps * speed_mps * curvature_per_m.abs();
         let s_y_sq = self.toe_slip_sq + s_curve * s_curve;
         let energy_n = self.c_x_n * s_x * s_x + self.c_alpha_n_per_rad * s_y_sq;
-        (k_factor_mm_per_j * energy_n, self.ambient_c + rise_k)
+        (s_x, s_y_sq, energy_n)
     }
 }
 

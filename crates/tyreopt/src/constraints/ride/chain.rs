@@ -695,7 +695,7 @@ mod tests {
     fn chain_solve_matches_the_dense_solve() {
         use crate::constraints::ride::{RideModel, RideSettings, tests::quarter};
         let g = RideSettings::default().grid().unwrap();
-        let road = RoadRoughness::from_class(super::super::RoadClass::Bad);
+        let road = RoadRoughness::from_phi0(crate::mission::road::RoadClass::Bad.phi0_m3());
         for (frame, tyre_k) in [(3_600.0, 1.4e6), (500.0, 4.0e5), (9_000.0, 3.0e6)] {
             let m: RideModel = quarter(frame, tyre_k);
             let lin = m.linear_model().unwrap();

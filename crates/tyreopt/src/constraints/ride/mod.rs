@@ -41,13 +41,13 @@ use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::units::G;
 
 pub use chain::{LinearModel, Modes, RideGrid};
-pub use road::{RoadClass, RoadRoughness};
+pub use road::RoadRoughness;
 pub use wk::wk_weight;
 
-/// Seat and cab parameters (shared by both models). Defaults are plausibility values \[U\] from
-/// PHYSICS-NOTES §3 (no open source tabulates truck cab or seat data).
+/// Seat and cab parameters (shared by both models). The truck's defaults are in
+/// `truck::ride::CabSeat` (plausibility values \[U\]); `model::ride_params` converts them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct CabSeatParams {
     /// Seat frame + effective driver mass \[kg\] (default 100; range 80–120 \[U\]).
     pub seat_mass_kg: f64,
@@ -61,19 +61,6 @@ pub struct CabSeatParams {
     pub cab_mount_k_n_per_m: f64,
     /// Cab suspension total damping [N·s/m] (default 6 000; 3–10 kN·s/m \[U\]).
     pub cab_mount_c_ns_per_m: f64,
-}
-
-impl Default for CabSeatParams {
-    fn default() -> Self {
-        Self {
-            seat_mass_kg: 100.0,
-            seat_k_n_per_m: 7_000.0,
-            seat_c_ns_per_m: 800.0,
-            cab_mass_kg: 1_100.0,
-            cab_mount_k_n_per_m: 120_000.0,
-            cab_mount_c_ns_per_m: 6_000.0,
-        }
-    }
 }
 
 /// One axle: unsprung mass, suspension (both sides together) and tyres.
@@ -105,49 +92,11 @@ fn default_tyre_c() -> f64 {
 
 /// Default damping of one tyre [N·s/m] (see [`AxleRideParams::tyre_c_ns_per_m`]).
 pub const DEFAULT_TYRE_C_NS_PER_M: f64 = 500.0;
-/// Default front (steer) axle unsprung mass \[kg\].
-pub const DEFAULT_FRONT_AXLE_MASS_KG: f64 = 700.0;
-/// Default front suspension stiffness, both sides [N/m].
-pub const DEFAULT_FRONT_SUSPENSION_K_N_PER_M: f64 = 400_000.0;
-/// Default front suspension damping, both sides [N·s/m].
-pub const DEFAULT_FRONT_SUSPENSION_C_NS_PER_M: f64 = 25_000.0;
-/// Default rear (drive) axle unsprung mass \[kg\] [U: drive axle with twin wheels, 900–1 300].
-pub const DEFAULT_REAR_AXLE_MASS_KG: f64 = 1_100.0;
-/// Default rear air suspension stiffness, both sides [N/m] \[U\].
-pub const DEFAULT_REAR_SUSPENSION_K_N_PER_M: f64 = 500_000.0;
-/// Default rear suspension damping, both sides [N·s/m] \[U\].
-pub const DEFAULT_REAR_SUSPENSION_C_NS_PER_M: f64 = 30_000.0;
 /// Lowest frame share accepted by [`frame_share_mass_kg`] \[kg\] (engine and frame over the front
 /// axle weigh more than this on any rigid truck; a floor against unphysical inputs) \[U\].
 pub const MIN_FRAME_SHARE_KG: f64 = 500.0;
 
 impl AxleRideParams {
-    /// Front steer axle with the default mass and suspension, 2 tyres of stiffness
-    /// `tyre_k_n_per_m` [N/m] each.
-    pub fn default_front(tyre_k_n_per_m: f64) -> Self {
-        Self {
-            axle_mass_kg: DEFAULT_FRONT_AXLE_MASS_KG,
-            suspension_k_n_per_m: DEFAULT_FRONT_SUSPENSION_K_N_PER_M,
-            suspension_c_ns_per_m: DEFAULT_FRONT_SUSPENSION_C_NS_PER_M,
-            tyre_k_n_per_m,
-            tyre_c_ns_per_m: DEFAULT_TYRE_C_NS_PER_M,
-            tyre_count: 2,
-        }
-    }
-
-    /// Rear drive axle with the default mass and suspension, 4 tyres (twins) of stiffness
-    /// `tyre_k_n_per_m` [N/m] each.
-    pub fn default_rear(tyre_k_n_per_m: f64) -> Self {
-        Self {
-            axle_mass_kg: DEFAULT_REAR_AXLE_MASS_KG,
-            suspension_k_n_per_m: DEFAULT_REAR_SUSPENSION_K_N_PER_M,
-            suspension_c_ns_per_m: DEFAULT_REAR_SUSPENSION_C_NS_PER_M,
-            tyre_k_n_per_m,
-            tyre_c_ns_per_m: DEFAULT_TYRE_C_NS_PER_M,
-            tyre_count: 4,
-        }
-    }
-
     fn tyre_count_f64(&self, field: &str) -> Result<f64> {
         if self.tyre_count == 0 {
             return Err(Error::invalid(
@@ -164,7 +113,6 @@ impl AxleRideParams {
 #[serde(deny_unknown_fields)]
 pub struct QuarterTruckParams {
     /// Seat and cab.
-    #[serde(default)]
     pub cab_seat: CabSeatParams,
     /// Frame/body share on the front suspension \[kg\], > 0 (see [`frame_share_mass_kg`]).
     pub frame_share_mass_kg: f64,
@@ -177,7 +125,6 @@ pub struct QuarterTruckParams {
 #[serde(deny_unknown_fields)]
 pub struct HalfTruckParams {
     /// Seat and cab.
-    #[serde(default)]
     pub cab_seat: CabSeatParams,
     /// Sprung body mass without cab and seat \[kg\], > 0.
     pub body_mass_kg: f64,
@@ -608,9 +555,9 @@ pub(crate) mod tests {
 
     pub(crate) fn quarter(frame_kg: f64, tyre_k: f64) -> RideModel {
         RideModel::Quarter(QuarterTruckParams {
-            cab_seat: CabSeatParams::default(),
+            cab_seat: crate::model::ride_params::cab_seat(&Default::default()),
             frame_share_mass_kg: frame_kg,
-            front: AxleRideParams::default_front(tyre_k),
+            front: crate::model::ride_params::front_axle(&Default::default(), tyre_k, 2),
         })
     }
 
@@ -657,7 +604,7 @@ pub(crate) mod tests {
     #[test]
     fn histogram_equals_weighted_mean_square() {
         let model = quarter(3_600.0, 1.4e6);
-        let road = RoadRoughness::from_class(RoadClass::Normal);
+        let road = RoadRoughness::from_phi0(crate::mission::road::RoadClass::Normal.phi0_m3());
         let s = RideSettings::default();
         let g = s.grid().unwrap();
         let a = |v| ride_comfort(&model, &road, v, &g, &s).unwrap().aw_rms_m_s2;

@@ -10,40 +10,13 @@
 //! 8608 A/B/C/D (w = 2).
 
 use std::f64::consts::PI;
-use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_positive};
+use crate::error::{Result, check_positive};
 
 /// Reference spatial angular frequency Ω0 [rad/m].
 pub const OMEGA0_RAD_PER_M: f64 = 1.0;
-
-/// Named road condition classes of thesis Table 2 (Volvo GTA), Φ0 at Ω0 = 1 rad/m.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RoadClass {
-    /// Good road, Φ0 = 1e-6 m³ (≈ ISO 8608 class A centre).
-    Good,
-    /// Normal road, Φ0 = 5e-6 m³ (≈ ISO B).
-    Normal,
-    /// Bad road, Φ0 = 10e-6 m³ (≈ ISO C).
-    Bad,
-    /// Very bad road, Φ0 = 100e-6 m³ (≈ ISO D).
-    VeryBad,
-}
-
-impl RoadClass {
-    /// Φ0 \[m³\] of the class (thesis Table 2).
-    pub fn phi0_m3(self) -> f64 {
-        match self {
-            RoadClass::Good => 1e-6,
-            RoadClass::Normal => 5e-6,
-            RoadClass::Bad => 10e-6,
-            RoadClass::VeryBad => 100e-6,
-        }
-    }
-}
 
 /// Road roughness: PSD level and waviness.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -61,10 +34,10 @@ fn default_waviness() -> f64 {
 }
 
 impl RoadRoughness {
-    /// Roughness of a named class with waviness 2.
-    pub fn from_class(class: RoadClass) -> Self {
+    /// Roughness Φ0 \[m³\] with waviness 2 (ISO 8608).
+    pub fn from_phi0(phi0_m3: f64) -> Self {
         Self {
-            phi0_m3: class.phi0_m3(),
+            phi0_m3,
             waviness: 2.0,
         }
     }
@@ -93,62 +66,14 @@ impl RoadRoughness {
     }
 }
 
-impl FromStr for RoadRoughness {
-    type Err = Error;
-
-    /// Parse `good`, `normal`, `bad`, `very-bad` (case-insensitive, `_` accepted for `-`) or a
-    /// number Φ0 \[m³\] > 0 such as `5e-6`; waviness 2.
-    fn from_str(s: &str) -> Result<Self> {
-        let t = s.trim().to_ascii_lowercase().replace('_', "-");
-        let class = match t.as_str() {
-            "good" => Some(RoadClass::Good),
-            "normal" => Some(RoadClass::Normal),
-            "bad" => Some(RoadClass::Bad),
-            "very-bad" | "verybad" => Some(RoadClass::VeryBad),
-            _ => None,
-        };
-        if let Some(c) = class {
-            return Ok(Self::from_class(c));
-        }
-        let phi0_m3: f64 = t.parse().map_err(|_| {
-            Error::invalid(
-                "road.roughness",
-                format!("expected good|normal|bad|very-bad or a number Φ0 [m³] > 0, got `{s}`"),
-            )
-        })?;
-        let r = Self {
-            phi0_m3,
-            waviness: 2.0,
-        };
-        r.validate()?;
-        Ok(r)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
     #[test]
-    fn parse_classes_and_numbers() {
-        let phi = |s: &str| s.parse::<RoadRoughness>().unwrap().phi0_m3;
-        assert_eq!(phi("good"), 1e-6);
-        assert_eq!(phi("Normal"), 5e-6);
-        assert_eq!(phi("bad"), 10e-6);
-        assert_eq!(phi("very-bad"), 100e-6);
-        assert_eq!(phi("very_bad"), 100e-6);
-        assert_eq!(phi("2.5e-5"), 2.5e-5);
-        assert!("rough".parse::<RoadRoughness>().is_err());
-        assert!("-1e-6".parse::<RoadRoughness>().is_err());
-        assert!("nan".parse::<RoadRoughness>().is_err());
-        let c: RoadClass = serde_json::from_str("\"very-bad\"").unwrap();
-        assert_eq!(c, RoadClass::VeryBad);
-    }
-
-    #[test]
     fn temporal_psd_conserves_variance_and_matches_white_velocity() {
-        let r = RoadRoughness::from_class(RoadClass::Normal);
+        let r = RoadRoughness::from_phi0(crate::mission::road::RoadClass::Normal.phi0_m3());
         let v = 20.0;
         // w = 2: road velocity PSD is white, (2πf)²·G(f) = 2π·Φ0·v (PHYSICS-NOTES §2.3).
         for f in [0.3, 1.0, 7.0, 40.0] {
