@@ -335,24 +335,17 @@ impl LinearModel {
         speed_mps: f64,
         weighted: bool,
     ) -> Result<f64> {
-        if let Some(chain) = self.chain() {
-            return self.mean_square_chain(&chain, grid, road, speed_mps, weighted);
-        }
-        self.mean_square_dense(grid, road, speed_mps, weighted)
-    }
-
-    /// [`LinearModel::mean_square`] by a pivoted dense solve at every frequency.
-    fn mean_square_dense(
-        &self,
-        grid: &RideGrid,
-        road: &RoadRoughness,
-        speed_mps: f64,
-        weighted: bool,
-    ) -> Result<f64> {
+        // a chain model is solved by elimination down the chain, anything else (or a tiny
+        // pivot) by the pivoted dense solve
+        let chain = self.chain();
         let mut sum = 0.0;
         for i in 0..grid.f_hz.len() {
             let f = grid.f_hz[i];
-            let h = self.acceleration_transfer(2.0 * PI * f, speed_mps)?;
+            let w = 2.0 * PI * f;
+            let h = match chain.as_ref().and_then(|ch| self.chain_response(ch, w)) {
+                Some(x) => x * (-(w * w)),
+                None => self.acceleration_transfer(w, speed_mps)?,
+            };
             let w2 = if weighted { grid.wk2[i] } else { 1.0 };
             sum += grid.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, speed_mps);
         }
@@ -446,34 +439,6 @@ impl LinearModel {
             }
         }
         Some(out)
-    }
-
-    fn mean_square_chain(
-        &self,
-        ch: &Chain,
-        grid: &RideGrid,
-        road: &RoadRoughness,
-        speed_mps: f64,
-        weighted: bool,
-    ) -> Result<f64> {
-        let mut sum = 0.0;
-        for i in 0..grid.f_hz.len() {
-            let f = grid.f_hz[i];
-            let w = 2.0 * PI * f;
-            let h = match self.chain_response(ch, w) {
-                Some(x) => x * (-(w * w)),
-                None => self.acceleration_transfer(w, speed_mps)?,
-            };
-            let w2 = if weighted { grid.wk2[i] } else { 1.0 };
-            sum += grid.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, speed_mps);
-        }
-        if sum.is_finite() {
-            Ok(sum)
-        } else {
-            Err(Error::Numerical(
-                "ride model: non-finite r.m.s. integral".into(),
-            ))
-        }
     }
 }
 
@@ -703,7 +668,15 @@ mod tests {
             for v in [1.0, 12.0, 27.0] {
                 for weighted in [true, false] {
                     let a = lin.mean_square(&g, &road, v, weighted).unwrap();
-                    let b = lin.mean_square_dense(&g, &road, v, weighted).unwrap();
+                    // the same integral by the pivoted dense solve at every frequency
+                    let b: f64 = (0..g.f_hz.len())
+                        .map(|i| {
+                            let f = g.f_hz[i];
+                            let h = lin.acceleration_transfer(2.0 * PI * f, v).unwrap();
+                            let w2 = if weighted { g.wk2[i] } else { 1.0 };
+                            g.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, v)
+                        })
+                        .sum();
                     assert!((a / b - 1.0).abs() < 1e-13, "{a} {b}");
                 }
             }
