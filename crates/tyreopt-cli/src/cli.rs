@@ -47,6 +47,8 @@ pub enum Cmd {
     Validate(crate::cmd_validate::ValidateArgs),
     /// List the embedded vehicles (`--vehicle NAME`): axle groups, masses, loads.
     Vehicles(crate::cmd_vehicles::VehiclesArgs),
+    /// tyreopt against VECTO's results (`.vsum`), term by term, for a VECTO job.
+    VectoCheck(crate::cmd_vecto_check::VectoCheckArgs),
 }
 
 /// Per-command wording of the shared scenario options: (command, option, help); an empty help
@@ -164,5 +166,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Cmd::Init(a) => crate::cmd_init::run(&a),
         Cmd::Schema(a) => crate::cmd_schema::run(&a),
         Cmd::Vehicles(a) => crate::cmd_vehicles::run(&a),
+        Cmd::VectoCheck(a) => crate::cmd_vecto_check::run(&a),
     }
 }

@@ -23,10 +23,17 @@ pub struct EvaluateArgs {
     /// --payload-kg (default the reference 19 300 kg) unless --road/--vdri names a cycle.
     #[arg(long, value_name = "FILE.vecto", conflicts_with_all = ["truck", "vehicle", "tyre", "mission"])]
     pub vecto_job: Option<PathBuf>,
+    /// With --vecto-job: a TOML `[files]` table of file names the VECTO files write → paths, for
+    /// maps a job names but does not ship (e.g. data/vecto/class5-parity.toml).
+    #[arg(long, value_name = "FILE.toml", requires = "vecto_job")]
+    pub vecto_files: Option<PathBuf>,
+    /// With --vecto-job: constant driveline efficiencies instead of the loss maps.
+    #[arg(long, requires = "vecto_job")]
+    pub vecto_efficiencies: bool,
 }
 
-/// `--vecto-job`: the job's vehicle on its cycle under the declared-RRC model (unless
-/// --rrc-model says otherwise), with the cross-wind CdA weighted over the drive.
+/// `--vecto-job`: the job's vehicle on its cycle under the declared-RRC model, with the
+/// cross-wind CdA weighted over the drive (`tyreopt::study::vecto::run`).
 fn vecto_job(a: &EvaluateArgs, job: &std::path::Path) -> Result<tyreopt::Report> {
     use tyreopt::formats::vecto_vehicle::*;
     let sa = &a.scenario;
@@ -40,45 +47,44 @@ fn vecto_job(a: &EvaluateArgs, job: &std::path::Path) -> Result<tyreopt::Report>
             .to_string(),
         None => "embedded:longhaul".into(),
     };
-    let mut mission = vecto_mission("LongHaul (VECTO)", &road, payload)?;
-    if let Some(s) = sa.step_m {
-        mission.driver.step_m = s;
-    }
-    let options = tyreopt::Options {
-        rrc_model: sa.rrc_model.unwrap_or(tyreopt::tyre::RrcChoice::Declared),
-        ..tyreopt::Options::default()
-    };
-    let run = |v: &VectoVehicle| -> Result<(tyreopt::Inputs, tyreopt::Compiled)> {
-        let s = tyreopt::Scenario {
-            truck: v.truck.clone(),
-            fitment: v.fitment.clone(),
-            mission: mission.clone(),
-            options: options.clone(),
-        };
-        let i = s.load()?;
-        let c = i.compile()?;
-        Ok((i, c))
-    };
-    let v0 = load_vecto_job(job, payload, None, CrossWind::None)?;
-    let (_, c0) = run(&v0)?;
-    let cda = cycle_weighted_crosswind_cda_m2(
-        c0.cycle(),
-        v0.declared_cd_a_m2,
-        &CROSSWIND_TRACTOR_SEMITRAILER,
+    let run = vecto_run(
+        road,
+        sa.step_m,
+        a.vecto_files.as_deref(),
+        a.vecto_efficiencies,
     )?;
-    let v = load_vecto_job(job, payload, None, CrossWind::Effective { cd_a_m2: cda })?;
-    if v.efficiencies
-        .sources
-        .iter()
-        .any(|s| s.contains("fallback"))
-    {
+    let res = tyreopt::study::vecto::run(job, payload, &run)?;
+    if !res.vehicle.loss_maps_missing.is_empty() {
         eprintln!(
-            "evaluate: the job's gearbox names loss maps that are not there; constant efficiencies stand in ({})",
-            v.efficiencies.sources.join(", ")
+            "evaluate: the job names loss maps that are not there ({}); constant efficiencies stand in (give the files with --vecto-files)",
+            res.vehicle.loss_maps_missing.join(", ")
         );
     }
-    let (i, c) = run(&v)?;
-    Ok(c.evaluate(&i.fitment)?)
+    Ok(res.report)
+}
+
+/// How `--vecto-job` and `vecto-check` run a job: the road, grid step, file overlay and loss
+/// model.
+pub fn vecto_run(
+    road: String,
+    step_m: Option<f64>,
+    files: Option<&std::path::Path>,
+    efficiencies: bool,
+) -> Result<tyreopt::study::vecto::VectoRun> {
+    use tyreopt::formats::vecto_vehicle::*;
+    let mut vehicle = VectoVehicleOptions::group5_longhaul(0.0);
+    if let Some(f) = files {
+        vehicle.file_overlay = read_file_overlay(f)?;
+    }
+    if efficiencies {
+        vehicle.loss_model = VectoLossModel::Efficiencies;
+    }
+    Ok(tyreopt::study::vecto::VectoRun {
+        road,
+        vehicle,
+        step_m,
+        fuel_density_kg_per_l: None,
+    })
 }
 
 pub fn run(a: &EvaluateArgs) -> Result<()> {

@@ -35,6 +35,7 @@ mod cmd_schema;
 mod cmd_select;
 mod cmd_sweep;
 mod cmd_validate;
+mod cmd_vecto_check;
 mod cmd_vehicles;
 mod cmd_wear;
 mod html;

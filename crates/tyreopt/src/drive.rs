@@ -17,16 +17,20 @@
 //!
 //! ```text
 //! engine_positive = roll_steer + roll_drive + roll_trailer + air + grade + inertia + brake
-//!                   + driveline_loss + aux
+//!                   + engine_drag + driveline_loss + retarder + aux
 //! ```
 //!
 //! * `roll_*`, `air`: work against those forces (>= 0).
-//! * `grade`, `inertia`: net, signed — over a run they equal m·g·Δh and the change of kinetic
-//!   energy (translational plus rotating parts).
-//! * `driveline_loss`: gearbox and final-drive losses, clutch slip at drive-off, and the drive
-//!   tyres' longitudinal slip (the wheel turns faster than the road by 1/(1 − s), eq 18).
-//! * `brake`: everything dissipated while the engine is not delivering positive work: engine
-//!   motoring drag and the service brake.
+//! * `grade`, `inertia`: net, signed — over a run they equal m·g·Σ sin α·Δs and the change of
+//!   kinetic energy (translational plus rotating parts, the engine's own when its inertia is
+//!   reflected per gear).
+//! * `driveline_loss`: gearbox and final-drive losses (constant efficiencies or VECTO loss
+//!   maps), clutch slip at drive-off, and the drive tyres' longitudinal slip (the wheel turns
+//!   faster than the road by 1/(1 − s), eq 18).
+//! * `brake`: the service brake: braking demand beyond what the engine's drag, the driveline
+//!   losses and a retarder's drag absorb (VECTO's `E_brake`); never charged a driveline loss.
+//! * `engine_drag`: work absorbed by the motored engine (fuel cut), on its drag curve or above.
+//! * `retarder`: a retarder's idling drag (VECTO's `E_ret_loss`), 0 without one.
 //! * `aux`: auxiliary power × time, at standstill too.
 //!
 //! The loop is a tight pass over plain arrays: no allocation, no trait objects (the trace
@@ -193,8 +197,12 @@ pub struct DriveResult {
     pub grade_j: f64,
     /// Net inertia work (ΔKE incl. rotating parts) \[J\].
     pub inertia_j: f64,
-    /// Dissipated while braking (engine drag + service brake) \[J\].
+    /// Service brake \[J\] (what engine drag, losses and retarder drag do not absorb).
     pub brake_j: f64,
+    /// Absorbed by the motored engine \[J\].
+    pub engine_drag_j: f64,
+    /// Retarder idling drag \[J\].
+    pub retarder_j: f64,
     /// Gearbox, final drive, clutch slip and drive-tyre slip losses \[J\].
     pub driveline_loss_j: f64,
     /// Of `driveline_loss_j`, the drive tyres' longitudinal slip loss \[J\].
@@ -317,8 +325,14 @@ pub struct Step {
     pub engine_positive_j: f64,
     /// Driveline loss over the cell \[J\].
     pub driveline_loss_j: f64,
-    /// Dissipated while braking over the cell \[J\].
+    /// Service brake over the cell \[J\].
     pub brake_j: f64,
+    /// Absorbed by the motored engine over the cell \[J\].
+    pub engine_drag_j: f64,
+    /// Retarder drag over the cell \[J\].
+    pub retarder_j: f64,
+    /// The engine's own inertia work over the cell (in `inertia`) \[J\].
+    pub engine_inertia_j: f64,
     /// Auxiliary energy over the cell \[J\].
     pub aux_j: f64,
 }
@@ -459,6 +473,8 @@ fn simulate_quiet(
     let mut t_buf = [0.0f64; BLOCK];
     let mut e_buf = [0.0f64; BLOCK];
     let (mut f_buf, mut p_buf, mut fr_buf) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
+    let mut b_buf = [0.0f64; BLOCK];
+    let (mut engine_drag_j, mut retarder_j) = (0.0, 0.0);
     let mut g_buf = [0usize; BLOCK];
     let mut start = 0;
     while start < n {
@@ -532,14 +548,20 @@ fn simulate_quiet(
         // are in flight at once.
         for j in 0..len {
             let (w_wheel, t_wheel) = (w_buf[j], t_buf[j]);
-            let (f, p, fr, g) = match tab.lookup(w_wheel, t_wheel * w_wheel) {
-                Some(([f, p, fr], g)) => (f, p, fr, g),
+            let (f, p, fr, b, g) = match tab.lookup(w_wheel, t_wheel * w_wheel) {
+                Some(([f, p, fr, b], g)) => (f, p, fr, b, g),
                 None => {
                     let e = dl.fuel_optimal(w_wheel, t_wheel);
-                    (e.fuel_g_per_s, e.power_w, e.load_fraction, e.gear)
+                    (
+                        e.fuel_g_per_s,
+                        e.power_w,
+                        e.load_fraction,
+                        e.brake_w,
+                        e.gear,
+                    )
                 }
             };
-            (f_buf[j], p_buf[j], fr_buf[j], g_buf[j]) = (f, p, fr, g);
+            (f_buf[j], p_buf[j], fr_buf[j], b_buf[j], g_buf[j]) = (f, p, fr, b, g);
         }
         for (j, i) in cells.enumerate() {
             let e_wheel = e_buf[j];
@@ -552,11 +574,15 @@ fn simulate_quiet(
             let dt = dt_s[i];
             let e_aux = aux_w * dt;
             let e_eng = p_eng * dt;
-            driveline_loss_j += e_eng - e_aux - e_wheel;
+            let e_brake = b_buf[j] * dt;
+            let e_ret = dl.retarder_w(gear, w_buf[j]) * dt;
+            driveline_loss_j += e_eng - e_aux - e_wheel - e_brake - e_ret;
             aux_j += e_aux;
+            brake_j += e_brake;
+            retarder_j += e_ret;
             let pos = e_eng > 0.0;
             engine_positive_j += if pos { e_eng } else { 0.0 };
-            brake_j += if pos { 0.0 } else { -e_eng };
+            engine_drag_j += if pos { 0.0 } else { -e_eng };
             fuel_g += fuel_rate * dt;
             drive_time_s += dt;
         }
@@ -573,6 +599,8 @@ fn simulate_quiet(
     out.grade_j = grade_j;
     out.inertia_j = inertia_j;
     out.brake_j = brake_j;
+    out.engine_drag_j = engine_drag_j;
+    out.retarder_j = retarder_j;
     out.driveline_loss_j = driveline_loss_j;
     out.tyre_slip_j = tyre_slip_j;
     out.aux_j = aux_j;
@@ -734,9 +762,10 @@ fn simulate_general<R: Recorder>(
         // The gear written to a trace; shifts are counted on `gear`, so a traced run reports
         // exactly what an untraced one does.
         let mut gear_shown = usize::MAX;
-        let (fuel_rate, p_eng, frac, n_eng, t_eng, fl) = match table {
+        let alpha_wheel = cyc.accel_mps2[i] / r_drive;
+        let (fuel_rate, p_eng, frac, n_eng, t_eng, fl, p_brake) = match table {
             Some(tab) if tab.covers(w_wheel, t_wheel * w_wheel) => {
-                let ([f, p, fr], g) = tab.at(w_wheel, t_wheel * w_wheel);
+                let ([f, p, fr, b], g) = tab.at(w_wheel, t_wheel * w_wheel);
                 gear = g;
                 if R::ACTIVE {
                     // the nearest node's gear, kept within this wheel speed's range
@@ -744,15 +773,19 @@ fn simulate_general<R: Recorder>(
                     gear_shown = g.clamp(lo, hi);
                     let n = radps_to_rpm(w_wheel * dl.total_ratio[gear_shown]).max(idle);
                     let w = crate::units::rpm_to_radps(n);
-                    (f, p, fr, n, p / w, eng.full_load_nm(n))
+                    (f, p, fr, n, p / w, eng.full_load_nm(n), b)
                 } else {
-                    (f, p, fr, 0.0, 0.0, 0.0)
+                    (f, p, fr, 0.0, 0.0, 0.0, b)
                 }
             }
             _ => {
                 let e = match strategy {
-                    ShiftStrategy::Thesis => dl.thesis(&fit.shift, gear, v, w_wheel, t_wheel),
-                    ShiftStrategy::FuelOptimal => dl.fuel_optimal(w_wheel, t_wheel),
+                    ShiftStrategy::Thesis => {
+                        dl.thesis(&fit.shift, gear, v, w_wheel, t_wheel, alpha_wheel)
+                    }
+                    ShiftStrategy::FuelOptimal => {
+                        dl.fuel_optimal_accel(w_wheel, t_wheel, alpha_wheel)
+                    }
                 };
                 gear = e.gear;
                 let fln = if R::ACTIVE {
@@ -767,6 +800,7 @@ fn simulate_general<R: Recorder>(
                     e.n_rpm,
                     e.torque_nm,
                     fln,
+                    e.brake_w,
                 )
             }
         };
@@ -779,20 +813,35 @@ fn simulate_general<R: Recorder>(
         if frac > 1.0 + 1e-9 {
             out.full_load_exceeded_steps += 1;
         }
-        // Engine side of the balance.
+        // Engine side of the balance: e_eng = e_wheel + brake + loss + retarder + aux + the
+        // engine's own inertia work (clutch closed only).
         let e_aux = dl.aux_w * dt;
         let e_eng = p_eng * dt; // incl. aux
-        let loss = e_eng - e_aux - e_wheel;
+        let e_brk = p_brake * dt;
+        let e_ret = dl.retarder_w(gear, w_wheel) * dt;
+        let e_inert_eng = {
+            let i_tot = dl.total_ratio[gear];
+            let w_eng = w_wheel * i_tot;
+            if radps_to_rpm(w_eng) >= idle {
+                dl.engine_inertia_kg_m2() * alpha_wheel * i_tot * w_eng * dt
+            } else {
+                0.0
+            }
+        };
+        let loss = e_eng - e_aux - e_wheel - e_brk - e_ret - e_inert_eng;
         out.driveline_loss_j += loss;
+        out.inertia_j += e_inert_eng;
         out.tyre_slip_j += g_r * v * dt * (s_x / (1.0 - s_x));
         out.aux_j += e_aux;
-        let (e_pos, e_brk) = if e_eng > 0.0 {
+        out.brake_j += e_brk;
+        out.retarder_j += e_ret;
+        let (e_pos, e_drag) = if e_eng > 0.0 {
             (e_eng, 0.0)
         } else {
             (0.0, -e_eng)
         };
         out.engine_positive_j += e_pos;
-        out.brake_j += e_brk;
+        out.engine_drag_j += e_drag;
         out.fuel_g += fuel_rate * dt;
         t += dt;
         out.drive_time_s += dt;
@@ -829,6 +878,9 @@ fn simulate_general<R: Recorder>(
             engine_positive_j: e_pos,
             driveline_loss_j: loss,
             brake_j: e_brk,
+            engine_drag_j: e_drag,
+            retarder_j: e_ret,
+            engine_inertia_j: e_inert_eng,
             aux_j: e_aux,
         });
     }

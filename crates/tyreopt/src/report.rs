@@ -23,7 +23,8 @@ pub struct Fuel {
 }
 
 /// Energy bookkeeping \[kWh\]; `engine_positive = roll_steer + roll_drive + roll_trailer + air +
-/// grade + inertia + brake + driveline_loss + aux` (see `drive` module docs).
+/// grade + inertia + brake + engine_drag + driveline_loss + retarder + aux` (see `drive` module
+/// docs).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyKwh {
     /// Work against the steer axle's rolling resistance \[kWh\].
@@ -38,10 +39,15 @@ pub struct EnergyKwh {
     pub grade: f64,
     /// Net kinetic energy change (signed) \[kWh\].
     pub inertia: f64,
-    /// Dissipated while braking, engine motoring drag included \[kWh\].
+    /// Service brake: braking beyond what engine drag, driveline losses and retarder drag
+    /// absorb (VECTO's `E_brake`) \[kWh\].
     pub brake: f64,
+    /// Absorbed by the motored engine (fuel cut) \[kWh\].
+    pub engine_drag: f64,
     /// Gearbox, final drive, clutch and drive-tyre slip losses \[kWh\].
     pub driveline_loss: f64,
+    /// A retarder's idling drag (VECTO's `E_ret_loss`) \[kWh\]; 0 without one.
+    pub retarder: f64,
     /// Of `driveline_loss`, the drive tyres' longitudinal slip \[kWh\] (information).
     pub tyre_slip: f64,
     /// Auxiliaries \[kWh\].
@@ -60,7 +66,9 @@ impl EnergyKwh {
             + self.grade
             + self.inertia
             + self.brake
+            + self.engine_drag
             + self.driveline_loss
+            + self.retarder
             + self.aux
     }
 }

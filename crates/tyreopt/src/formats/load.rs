@@ -632,6 +632,48 @@ impl<V: Clone> Cache<V> {
     }
 }
 
+/// The loss maps a powertrain names, read and checked (None: constant efficiencies).
+fn driveline_losses(
+    p: &crate::truck::Powertrain,
+) -> Result<Option<Arc<crate::truck::losses::DrivelineLosses>>> {
+    use crate::truck::losses::{DrivelineLosses, LossGrid, RetarderLoss};
+    let Some(axle) = &p.axle_loss_map else {
+        return Ok(None);
+    };
+    let grid = |path: &str, field: &str| -> Result<LossGrid> {
+        let m = super::vecto::parse_vtlm(&read_bytes(Path::new(path))?, path)?;
+        LossGrid::new(
+            &format!("{field} ({path})"),
+            &m.input_speed_rpm,
+            &m.input_torque_nm,
+            &m.torque_loss_nm,
+        )
+    };
+    let gears = p
+        .gear_loss_maps
+        .iter()
+        .enumerate()
+        .map(|(g, m)| grid(m, &format!("truck.powertrain.gear_loss_maps[{g}]")))
+        .collect::<Result<Vec<_>>>()?;
+    let axle = grid(axle, "truck.powertrain.axle_loss_map")?;
+    let retarder = match &p.retarder {
+        None => None,
+        Some(r) => {
+            let m = super::vecto::parse_vrlm(&read_bytes(Path::new(&r.loss_map))?, &r.loss_map)?;
+            Some(RetarderLoss {
+                loss: Curve::new("truck.powertrain.retarder.loss_map", m.speed_rpm, m.loss_nm)?,
+                ratio: r.ratio,
+                position: r.position,
+            })
+        }
+    };
+    Ok(Some(Arc::new(DrivelineLosses {
+        gears,
+        axle,
+        retarder,
+    })))
+}
+
 /// A cache key for a file reference: the name, plus length and modification time for files.
 fn file_key(spec: &str) -> String {
     if spec.starts_with("embedded:") {
@@ -759,9 +801,15 @@ impl Loader {
             file_key(&spec.engine.fuel_map),
             file_key(&spec.engine.full_load_curve)
         );
+        let key = spec
+            .powertrain
+            .gear_loss_maps
+            .iter()
+            .fold(key, |k, m| format!("{k}\u{0}{}", file_key(m)));
         self.trucks.get_or(&key, || {
             spec.validate()?;
-            Truck::new(spec.clone(), self.engine(&spec.engine)?)
+            let losses = driveline_losses(&spec.powertrain)?;
+            Truck::with_losses(spec.clone(), self.engine(&spec.engine)?, losses)
         })
     }
 

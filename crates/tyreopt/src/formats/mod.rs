@@ -26,6 +26,7 @@ pub mod load;
 pub mod road_csv;
 pub mod vecto;
 pub mod vecto_vehicle;
+pub mod vsum;
 
 use std::path::Path;
 
@@ -283,6 +284,13 @@ impl<'a> Table<'a> {
     fn cell(&self, col: usize) -> Option<&'a [u8]> {
         let current: &'a [u8] = self.current;
         self.cells.get(col).map(|&(a, b)| &current[a..b])
+    }
+
+    /// The text of column `col` in the current row (empty when the row is too short).
+    pub(crate) fn text(&self, col: usize) -> String {
+        self.cell(col)
+            .map(|c| String::from_utf8_lossy(c).into_owned())
+            .unwrap_or_default()
     }
 
     /// A required finite number in column `col`, labelled `label` in errors.

@@ -368,6 +368,49 @@ pub fn read_vtlm_file(path: &Path) -> Result<LossMap> {
     parse_vtlm(&read_file_bytes(path)?, &path.display().to_string())
 }
 
+/// A retarder's idling-drag map (VECTO `.vrlm`): retarder speed \[rpm\] against loss torque
+/// [N·m], speeds increasing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RetarderLossMap {
+    /// Retarder speed \[rpm\], strictly increasing, >= 0.
+    pub speed_rpm: Vec<f64>,
+    /// Loss (drag) torque [N·m], >= 0.
+    pub loss_nm: Vec<f64>,
+}
+
+/// Parse a VECTO retarder loss map (`.vrlm`): retarder speed \[rpm\], loss torque [N·m] (by
+/// name when recognised, else the first two columns). Checks: >= 2 rows, speeds >= 0 and
+/// strictly increasing, losses >= 0.
+pub fn parse_vrlm(bytes: &[u8], source_name: &str) -> Result<RetarderLossMap> {
+    let mut t = Table::open(bytes, source_name)?;
+    let [cn, cl] = t.columns_by_name_or_position(
+        [&["retarder speed"], &["loss torque", "torque loss"]],
+        ["retarder speed [rpm]", "loss torque [Nm]"],
+    )?;
+    let mut m = RetarderLossMap {
+        speed_rpm: Vec::new(),
+        loss_nm: Vec::new(),
+    };
+    while t.next_row() {
+        let n = t.num(cn, "retarder speed [rpm]")?;
+        let l = t.num(cl, "loss torque [Nm]")?;
+        if n < 0.0 || m.speed_rpm.last().is_some_and(|&p| n <= p) {
+            return Err(t.error(format!(
+                "column `retarder speed [rpm]`: must be >= 0 and increase row by row, got {n}"
+            )));
+        }
+        if l < 0.0 {
+            return Err(t.error(format!("column `loss torque [Nm]`: must be >= 0, got {l}")));
+        }
+        m.speed_rpm.push(n);
+        m.loss_nm.push(l);
+    }
+    if m.speed_rpm.len() < 2 {
+        return Err(t.error("a retarder loss map needs at least 2 rows".to_string()));
+    }
+    Ok(m)
+}
+
 // =============================================================================================
 // .vacc — driver acceleration / deceleration limits
 // =============================================================================================
@@ -748,6 +791,29 @@ pub struct VehicleSpec {
     pub rdyn_mm: Option<f64>,
     /// The axles, front to rear (at least one).
     pub axles: Vec<AxleSpec>,
+    /// The retarder, `Retarder` (`None` when absent or of type `None`).
+    pub retarder: Option<RetarderRef>,
+}
+
+/// A `.vveh`'s retarder entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RetarderRef {
+    /// `secondary` or `primary` (`Type`, lower case).
+    pub kind: String,
+    /// Retarder speed / shaft speed [-], `Ratio`, > 0.
+    pub ratio: f64,
+    /// The `.vrlm` loss-map file name, `File`.
+    pub file: String,
+}
+
+#[derive(Deserialize)]
+struct RetarderRaw {
+    #[serde(rename = "Type", default)]
+    kind: Option<String>,
+    #[serde(rename = "Ratio", default)]
+    ratio: Option<f64>,
+    #[serde(rename = "File", default)]
+    file: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -796,6 +862,8 @@ struct VehBody {
     rdyn: Option<f64>,
     #[serde(rename = "AxleConfig")]
     axle_config: AxleConfigRaw,
+    #[serde(rename = "Retarder", default)]
+    retarder: Option<RetarderRaw>,
 }
 
 /// Parse a VECTO vehicle file (`.vveh`, JSON): masses, CdA, rdyn and the axles.
@@ -869,6 +937,27 @@ pub fn parse_vveh(bytes: &[u8], source_name: &str) -> Result<VehicleSpec> {
             axle_type: a.axle_type.unwrap_or_default(),
         });
     }
+    let retarder = match b.retarder {
+        None => None,
+        Some(r) => {
+            let kind = r.kind.unwrap_or_default().to_ascii_lowercase();
+            match kind.as_str() {
+                "" | "none" => None,
+                "secondary" | "primary" => Some(RetarderRef {
+                    ratio: json_positive(source_name, "Retarder.Ratio", r.ratio.unwrap_or(1.0))?,
+                    file: r.file.unwrap_or_default(),
+                    kind,
+                }),
+                other => {
+                    return Err(json_invalid(
+                        source_name,
+                        "Retarder.Type",
+                        format!("must be None, secondary or primary, got {other:?}"),
+                    ));
+                }
+            }
+        }
+    };
     Ok(VehicleSpec {
         vehicle_category: b.veh_cat.unwrap_or_default(),
         curb_mass_kg,
@@ -878,6 +967,7 @@ pub fn parse_vveh(bytes: &[u8], source_name: &str) -> Result<VehicleSpec> {
         cda_m2,
         rdyn_mm,
         axles,
+        retarder,
     })
 }
 

@@ -187,12 +187,59 @@ pub struct VectoVehicleOptions {
     /// Wheelbase \[m\], 2–8 (VECTO has none; 3.7 m is a typical 4x2 tractor — it only places the
     /// CoG, whose *fraction* of the wheelbase sets the axle split).
     pub wheelbase_m: f64,
+    /// How the driveline's losses are modelled.
+    pub loss_model: VectoLossModel,
+    /// Reflect the engine's inertia through the engaged gear, as VECTO does (VECTO's
+    /// declaration inertia, [`vecto_engine_inertia_kg_m2`]); `false`: a constant share of the
+    /// mass, the top gear's.
+    pub per_gear_inertia: bool,
+    /// Files to take in place of those the VECTO files name (file name as written → path),
+    /// consulted before the referencing file's own folder: for maps a job names but does not
+    /// ship, or ships in another version ([`read_file_overlay`]).
+    pub file_overlay: Vec<(String, PathBuf)>,
+}
+
+/// How a VECTO vehicle's driveline losses are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VectoLossModel {
+    /// The `.vtlm` gearbox and axle maps and the `.vrlm` retarder map at every step, when every
+    /// one of them can be read; otherwise constant efficiencies (the VECTO vehicle says which).
+    Maps,
+    /// Constant efficiencies from the maps at one cruise point (`efficiency_speed_kmh`).
+    Efficiencies,
+}
+
+/// VECTO's declaration engine inertia [kg·m²]: clutch (1.3 for manual and AMT gearboxes, 1.2
+/// with a torque converter) + 0.41 + 0.27 kg·m² per litre of displacement `displacement_l`
+/// \[L\] (VECTO `DeclarationData.Engine.EngineInertia`; the generic Class 5's 12.74 l gives
+/// 5.1498, as its `.veng` says).
+pub fn vecto_engine_inertia_kg_m2(displacement_l: f64, torque_converter: bool) -> f64 {
+    let clutch = if torque_converter { 1.2 } else { 1.3 };
+    clutch + 0.41 + 0.27 * displacement_l
+}
+
+/// Read a file overlay: a TOML file with a `[files]` table of `"name as referenced" =
+/// "path"`, paths relative to the overlay file (see `data/vecto/class5-parity.toml`).
+pub fn read_file_overlay(path: &Path) -> Result<Vec<(String, PathBuf)>> {
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Overlay {
+        files: std::collections::BTreeMap<String, String>,
+    }
+    let text = super::load::read_text(path)?;
+    let o: Overlay = super::load::from_toml(&text, &path.display().to_string())?;
+    Ok(o.files
+        .into_iter()
+        .map(|(k, v)| (k, resolve(path, &v)))
+        .collect())
 }
 
 impl VectoVehicleOptions {
     /// Group 5 (tractor 4x2) on LongHaul: 7 500 kg semitrailer, 40 t, shares 20/25/55, 6 trailer
-    /// tyres, 4.444 kW auxiliaries, efficiencies at 80 km/h, no substitute maps, no cross-wind
-    /// correction, wheelbase 3.7 m.
+    /// tyres, 4.444 kW auxiliaries, loss maps (efficiencies at 80 km/h where they are missing),
+    /// no substitute maps, no cross-wind correction, wheelbase 3.7 m, engine inertia per gear,
+    /// no file overlay.
     pub fn group5_longhaul(payload_kg: f64) -> Self {
         VectoVehicleOptions {
             payload_kg,
@@ -205,6 +252,9 @@ impl VectoVehicleOptions {
             substitute_gear_loss_maps: None,
             crosswind: CrossWind::None,
             wheelbase_m: 3.7,
+            loss_model: VectoLossModel::Maps,
+            per_gear_inertia: true,
+            file_overlay: Vec::new(),
         }
     }
 
@@ -302,8 +352,12 @@ pub struct VectoVehicle {
     pub gearbox: GearboxSpec,
     /// The parsed `.veng`.
     pub engine: VectoEngineSpec,
-    /// The efficiencies used.
+    /// The efficiencies (the whole loss model when `loss_maps_missing` is not empty or the
+    /// options ask for efficiencies; otherwise only the driver's traction planning uses them).
     pub efficiencies: DrivelineEfficiencies,
+    /// With [`VectoLossModel::Maps`]: the referenced maps that could not be found (then the
+    /// efficiencies stand in for all of them); empty when the maps are used.
+    pub loss_maps_missing: Vec<String>,
     /// The declared CdA before any cross-wind correction \[m²\].
     pub declared_cd_a_m2: f64,
     /// The options used.
@@ -592,6 +646,13 @@ pub fn load_vecto_vehicle(
     let gbx = read_vgbx_file(vgbx_path)?;
     let eng = read_veng_file(veng_path)?;
     let vveh_name = vveh_path.display().to_string();
+    // A referenced file: the overlay's entry for its name, else next to the referencing file.
+    let resolve = |base: &Path, name: &str| -> PathBuf {
+        match opts.file_overlay.iter().find(|(k, _)| k == name) {
+            Some((_, p)) => p.clone(),
+            None => resolve(base, name),
+        }
+    };
 
     // --- axles and tyres -------------------------------------------------------------------
     if veh.axles.len() != 2 {
@@ -758,6 +819,52 @@ pub fn load_vecto_vehicle(
             FALLBACK_INDIRECT_GEAR_EFFICIENCY
         }
     };
+    // --- loss maps at every step ------------------------------------------------------------
+    let mut loss_maps_missing = Vec::new();
+    let mut gear_loss_maps = Vec::new();
+    let mut axle_loss_map = None;
+    let mut retarder = None;
+    if opts.loss_model == VectoLossModel::Maps {
+        let mut found = |name: &str, base: &Path| -> Option<PathBuf> {
+            let p = resolve(base, name);
+            if !name.trim().is_empty() && p.is_file() {
+                Some(p)
+            } else {
+                loss_maps_missing.push(if name.trim().is_empty() {
+                    format!("{}: a gear without LossMap", vgbx_path.display())
+                } else {
+                    p.display().to_string()
+                });
+                None
+            }
+        };
+        let maps: Vec<Option<PathBuf>> = (0..=ng)
+            .map(|g| {
+                found(
+                    gbx.loss_map_files.get(g).map_or("", String::as_str),
+                    vgbx_path,
+                )
+            })
+            .collect();
+        let ret = veh
+            .retarder
+            .as_ref()
+            .map(|r| (r, found(&r.file, vveh_path)));
+        if maps.iter().all(Option::is_some) && ret.as_ref().is_none_or(|(_, p)| p.is_some()) {
+            let text = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());
+            axle_loss_map = text(&maps[0]);
+            gear_loss_maps = maps[1..].iter().filter_map(text).collect();
+            retarder = ret.map(|(r, p)| crate::truck::RetarderSpec {
+                loss_map: text(&p).unwrap_or_default(),
+                ratio: r.ratio,
+                position: if r.kind == "primary" {
+                    crate::truck::losses::RetarderPosition::Primary
+                } else {
+                    crate::truck::losses::RetarderPosition::Secondary
+                },
+            });
+        }
+    }
     let efficiencies = DrivelineEfficiencies {
         indirect_gear: eta_indirect,
         direct_gear: eta_direct,
@@ -798,6 +905,12 @@ pub fn load_vecto_vehicle(
         cylinders: ASSUMED_CYLINDERS,
         displacement_l: eng.displacement_ccm / 1000.0,
         idle_speed_rpm: eng.idle_speed_rpm,
+        inertia_kg_m2: opts.per_gear_inertia.then(|| {
+            vecto_engine_inertia_kg_m2(
+                eng.displacement_ccm / 1000.0,
+                gbx.gearbox_type.eq_ignore_ascii_case("AT"),
+            )
+        }),
     };
 
     // --- geometry: the CoG that reproduces the steer share ---------------------------------
@@ -840,7 +953,11 @@ pub fn load_vecto_vehicle(
         toe_front_deg: 0.1,
         toe_rear_deg: None,
         cd_a_m2: cd_a,
-        driveline_rotating_mass_fraction: (rot_engine / total).clamp(0.0, 0.5),
+        driveline_rotating_mass_fraction: if opts.per_gear_inertia {
+            0.0
+        } else {
+            (rot_engine / total).clamp(0.0, 0.5)
+        },
         aux_power_kw: opts.aux_power_kw,
         powertrain: Powertrain {
             gear_ratios: gbx.gear_ratios.clone(),
@@ -849,6 +966,9 @@ pub fn load_vecto_vehicle(
             direct_gear_efficiency: eta_direct,
             final_drive_efficiency: eta_axle,
             shift: ShiftSettings::default(),
+            gear_loss_maps,
+            axle_loss_map,
+            retarder,
         },
         engine,
         ride: TruckRide::default(),
@@ -889,6 +1009,7 @@ pub fn load_vecto_vehicle(
         gearbox: gbx,
         engine: eng,
         efficiencies,
+        loss_maps_missing,
         options: opts.clone(),
     })
 }
@@ -979,6 +1100,24 @@ pub fn load_vecto_job(
     substitute_gear_loss_maps: Option<GearLossMaps>,
     crosswind: CrossWind,
 ) -> Result<VectoVehicle> {
+    let opts = VectoVehicleOptions {
+        substitute_gear_loss_maps,
+        crosswind,
+        ..VectoVehicleOptions::group5_longhaul(payload_kg)
+    };
+    load_vecto_job_with(job_path, &opts)
+}
+
+/// [`load_vecto_job`] with every vehicle option given (the payload and cross-wind included;
+/// the checks of the job and vehicle are the same).
+pub fn load_vecto_job_with(job_path: &Path, opts: &VectoVehicleOptions) -> Result<VectoVehicle> {
+    let (vveh, vgbx, veng) = vecto_job_files(job_path)?;
+    load_vecto_vehicle(&vveh, &vgbx, &veng, opts)
+}
+
+/// The vehicle, gearbox and engine files of a declaration job, after checking what tyreopt
+/// supports (group 5 tractor, the generic auxiliaries).
+fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf)> {
     let job = read_vecto_job_file(job_path)?;
     let name = job_path.display().to_string();
     if !job.declaration_mode {
@@ -1042,12 +1181,7 @@ pub fn load_vecto_job(
             ),
         ));
     }
-    let opts = VectoVehicleOptions {
-        substitute_gear_loss_maps,
-        crosswind,
-        ..VectoVehicleOptions::group5_longhaul(payload_kg)
-    };
-    load_vecto_vehicle(&vveh, &vgbx, &veng, &opts)
+    Ok((vveh, vgbx, veng))
 }
 
 /// A mission for a VECTO run: `road` (e.g. `embedded:longhaul`) at `payload_kg` \[kg\] with

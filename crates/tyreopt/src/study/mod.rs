@@ -17,6 +17,7 @@ pub mod optimize;
 pub mod select;
 pub mod sweep;
 pub mod validate;
+pub mod vecto;
 
 use crate::report::Report;
 use serde::{Deserialize, Serialize};

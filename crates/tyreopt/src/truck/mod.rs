@@ -5,6 +5,7 @@ pub mod chassis;
 pub mod driveline;
 pub mod engine;
 pub mod gearbox;
+pub mod losses;
 pub mod ride;
 pub mod semitrailer;
 
@@ -67,6 +68,12 @@ pub struct EngineSpec {
     pub displacement_l: f64,
     /// Idle speed \[rpm\].
     pub idle_speed_rpm: f64,
+    /// Rotating inertia of engine and clutch [kg·m²]. When given, the drive loop reflects it
+    /// through the gear actually engaged, I·(i_gear·i_axle/r)² (VECTO's engine inertia; VECTO
+    /// declaration: 1.3 + 0.41 + 0.27·V[l]); when absent the truck's
+    /// `driveline_rotating_mass_fraction` covers it (the thesis's constant share).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<f64>,
 }
 
 /// Gearbox, final drive and driveline efficiencies.
@@ -86,6 +93,29 @@ pub struct Powertrain {
     /// Shift schedule settings.
     #[serde(default)]
     pub shift: ShiftSettings,
+    /// Gearbox torque-loss maps (VECTO `.vtlm` paths), one per gear, first gear first. Empty
+    /// (the default): the constant efficiencies above. Given: the maps are evaluated at every
+    /// step ([`losses`]) and `axle_loss_map` is required too.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gear_loss_maps: Vec<String>,
+    /// Axle (final-drive) torque-loss map (`.vtlm` path); with `gear_loss_maps` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axle_loss_map: Option<String>,
+    /// A retarder's idling drag, if one is fitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retarder: Option<RetarderSpec>,
+}
+
+/// A retarder as written in the truck file: its idling-drag map and where it sits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RetarderSpec {
+    /// Drag-torque map (VECTO `.vrlm` path: retarder speed \[rpm\], loss torque [N·m]).
+    pub loss_map: String,
+    /// Retarder speed / shaft speed [-], > 0.
+    pub ratio: f64,
+    /// `secondary` (gearbox output) or `primary` (gearbox input).
+    pub position: losses::RetarderPosition,
 }
 
 impl Powertrain {
@@ -282,6 +312,41 @@ impl TruckSpec {
             1.0,
         )?;
         p.shift.validate()?;
+        if !p.gear_loss_maps.is_empty() {
+            if p.gear_loss_maps.len() != p.gear_ratios.len() {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.gear_loss_maps",
+                    format!(
+                        "needs one map per gear ({} gears), got {}",
+                        p.gear_ratios.len(),
+                        p.gear_loss_maps.len()
+                    ),
+                ));
+            }
+            if p.axle_loss_map.is_none() {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.axle_loss_map",
+                    "is required with gear_loss_maps",
+                ));
+            }
+        } else if p.axle_loss_map.is_some() {
+            return Err(crate::Error::invalid(
+                "truck.powertrain.gear_loss_maps",
+                "is required with axle_loss_map (one map per gear)",
+            ));
+        }
+        if let Some(r) = &p.retarder {
+            check_range("truck.powertrain.retarder.ratio", r.ratio, 0.1, 20.0)?;
+            if p.gear_loss_maps.is_empty() {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.retarder",
+                    "needs gear_loss_maps and axle_loss_map (retarder drag is modelled with loss maps)",
+                ));
+            }
+        }
+        if let Some(j) = self.engine.inertia_kg_m2 {
+            check_range("truck.engine.inertia_kg_m2", j, 0.0, 50.0)?;
+        }
         if self.engine.cylinders == 0 {
             return Err(crate::Error::invalid(
                 "truck.engine.cylinders",
@@ -476,6 +541,7 @@ impl AxleLoads {
 pub struct Truck {
     spec: TruckSpec,
     engine: std::sync::Arc<Engine>,
+    losses: Option<std::sync::Arc<losses::DrivelineLosses>>,
     tables: std::sync::Arc<std::sync::OnceLock<std::sync::Arc<TruckTables>>>,
 }
 
@@ -512,10 +578,47 @@ impl Serialize for Truck {
 impl Truck {
     /// Check `spec` once and join it with its loaded engine (see `formats::load`).
     pub fn new(spec: TruckSpec, engine: std::sync::Arc<Engine>) -> Result<Self> {
+        Self::with_losses(spec, engine, None)
+    }
+
+    /// Check `spec` once and join it with its loaded engine and the loss maps its powertrain
+    /// names (`None` for a truck without them; see `formats::load`).
+    pub fn with_losses(
+        spec: TruckSpec,
+        engine: std::sync::Arc<Engine>,
+        losses: Option<std::sync::Arc<losses::DrivelineLosses>>,
+    ) -> Result<Self> {
         spec.validate()?;
+        let wanted = !spec.powertrain.gear_loss_maps.is_empty();
+        match &losses {
+            Some(l) if l.gears.len() != spec.powertrain.gear_ratios.len() => {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.gear_loss_maps",
+                    format!(
+                        "needs one map per gear ({} gears), got {}",
+                        spec.powertrain.gear_ratios.len(),
+                        l.gears.len()
+                    ),
+                ));
+            }
+            Some(_) if !wanted => {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.gear_loss_maps",
+                    "loss maps given for a truck that names none",
+                ));
+            }
+            None if wanted => {
+                return Err(crate::Error::invalid(
+                    "truck.powertrain.gear_loss_maps",
+                    "the loss maps were not loaded (load the truck through formats::Loader)",
+                ));
+            }
+            _ => {}
+        }
         Ok(Truck {
             spec,
             engine,
+            losses,
             tables: Default::default(),
         })
     }
@@ -531,6 +634,7 @@ impl Truck {
         Ok(Truck {
             spec,
             engine: self.engine.clone(),
+            losses: self.losses.clone(),
             tables: if same_tables {
                 self.tables.clone()
             } else {
@@ -554,14 +658,22 @@ impl Truck {
         if let Some(t) = self.tables.get() {
             return Ok(t.clone());
         }
-        let driveline = driveline::Driveline::new(
+        let mut driveline = driveline::Driveline::new(
             (*self.engine).clone(),
             &self.spec.powertrain,
             self.spec.aux_power_kw * 1000.0,
-        );
+        )
+        .with_engine_inertia(self.spec.engine.inertia_kg_m2.unwrap_or(0.0));
+        if let Some(l) = &self.losses {
+            driveline = driveline.with_losses(l.clone());
+        }
+        // The table holds steady-state points; an engine inertia reflected per gear depends on
+        // the acceleration too, so then the loop chooses the gear directly at every step.
         let optimal = match self.spec.powertrain.shift.strategy {
-            ShiftStrategy::FuelOptimal => Some(driveline::OptimalTable::new(&driveline)),
-            ShiftStrategy::Thesis => None,
+            ShiftStrategy::FuelOptimal if driveline.engine_inertia_kg_m2() == 0.0 => {
+                Some(driveline::OptimalTable::new(&driveline))
+            }
+            _ => None,
         };
         let max_traction =
             max_traction_curve(&self.spec, &self.engine, self.spec.planning_wheel().0)?;
