@@ -7,6 +7,7 @@ pub mod engine;
 pub mod gearbox;
 pub mod ride;
 pub mod semitrailer;
+pub mod shift_polygon;
 
 use crate::error::{Result, check_non_negative, check_positive, check_range};
 use crate::units::G;
