@@ -34,8 +34,8 @@ use std::path::{Path, PathBuf};
 use proptest::prelude::*;
 use tyreopt::formats;
 use tyreopt::truck::shift_polygon::{
-    AmtSettings, AmtShifter, EngineSpeeds, GearOp, ShiftPolygons, ShiftReason,
-    declaration_points, n95h_speed_rpm, rated_speed,
+    AmtSettings, AmtShifter, EngineSpeeds, GearOp, ShiftPolygons, ShiftReason, declaration_points,
+    n95h_speed_rpm, rated_speed,
 };
 use tyreopt::truck::{Engine, EngineData};
 
@@ -135,11 +135,27 @@ fn declaration_points_p1_to_p7_for_class5() {
     assert!(close(p.n_vhigh_rpm, 1219.08, 0.01));
     assert_eq!(p.p1, (300.0, 0.0));
     assert_eq!(p.p2, (660.0, 0.0));
-    assert!(close(p.p3.0, 1097.18, 0.01) && close(p.p3.1, 2134.0, 1e-9), "{:?}", p.p3);
+    assert!(
+        close(p.p3.0, 1097.18, 0.01) && close(p.p3.1, 2134.0, 1e-9),
+        "{:?}",
+        p.p3
+    );
     assert!(close(p.p4.0, 1332.87, 0.01) && p.p4.1 == 0.0, "{:?}", p.p4);
-    assert!(close(p.p5.0, 1857.33, 0.01) && p.p5.1 == 2134.0, "{:?}", p.p5);
-    assert!(close(p.p6.0, 660.0, 1e-9) && close(p.p6.1, 963.70, 0.01), "{:?}", p.p6);
-    assert!(close(p.p7.0, 1332.87, 0.01) && close(p.p7.1, 1199.25, 0.01), "{:?}", p.p7);
+    assert!(
+        close(p.p5.0, 1857.33, 0.01) && p.p5.1 == 2134.0,
+        "{:?}",
+        p.p5
+    );
+    assert!(
+        close(p.p6.0, 660.0, 1e-9) && close(p.p6.1, 963.70, 0.01),
+        "{:?}",
+        p.p6
+    );
+    assert!(
+        close(p.p7.0, 1332.87, 0.01) && close(p.p7.1, 1199.25, 0.01),
+        "{:?}",
+        p.p7
+    );
     assert_eq!(p.t_max_nm, 2134.0);
     assert_eq!(p.t_drag_max_nm, -312.0);
 }
@@ -202,8 +218,14 @@ fn downshift_line_moves_down_by_the_tightest_point() {
     let sp = ShiftPolygons::declaration(&e, &RATIOS, AXLE, R_DYN, &[]).unwrap();
     let pts = sp.down(1).unwrap().points();
     assert!(close(pts[0].1, -330.0, 1e-9), "1.1 × −300: {pts:?}");
-    assert!(close(pts[1].0, 660.0, 1e-9) && close(pts[1].1, 449.88, 0.02), "{pts:?}");
-    assert!(close(pts[2].0, 1782.46, 0.05) && close(pts[2].1, 2200.0, 1e-9), "{pts:?}");
+    assert!(
+        close(pts[1].0, 660.0, 1e-9) && close(pts[1].1, 449.88, 0.02),
+        "{pts:?}"
+    );
+    assert!(
+        close(pts[2].0, 1782.46, 0.05) && close(pts[2].1, 2200.0, 1e-9),
+        "{pts:?}"
+    );
 }
 
 #[test]
@@ -214,11 +236,17 @@ fn upshift_lines_for_class5_follow_p4_p7_p5() {
     for g in 0..11 {
         let l = sp.up(g).unwrap();
         let pts = l.points();
-        assert!(close(pts[0].0, 1332.87, 0.01) && close(pts[0].1, -343.2, 1e-9), "{pts:?}");
+        assert!(
+            close(pts[0].0, 1332.87, 0.01) && close(pts[0].1, -343.2, 1e-9),
+            "{pts:?}"
+        );
         for k in 0..=40 {
             let t = 2134.0 * k as f64 / 40.0;
             let n = l.speed_at(t);
-            assert!(close(n, upshift_speed_hand(t), 1e-6), "gear {g} at {t}: {n}");
+            assert!(
+                close(n, upshift_speed_hand(t), 1e-6),
+                "gear {g} at {t}: {n}"
+            );
         }
     }
 }
@@ -250,9 +278,18 @@ fn below_and_above_on_either_side_of_the_lines() {
     assert!(close(t_ds, 1338.47, 0.02), "{t_ds}");
     assert!(sp.below_downshift(g, 800.0, t_ds + 20.0));
     assert!(!sp.below_downshift(g, 800.0, t_ds - 20.0));
-    assert!(sp.below_downshift(g, 650.0, 0.0), "left of the vertical part at 660 rpm");
-    assert!(!sp.below_downshift(g, 1200.0, 2300.0), "beyond the line's end (1176.9 rpm)");
-    assert!(!sp.below_downshift(0, 500.0, 2000.0), "first gear never shifts down");
+    assert!(
+        sp.below_downshift(g, 650.0, 0.0),
+        "left of the vertical part at 660 rpm"
+    );
+    assert!(
+        !sp.below_downshift(g, 1200.0, 2300.0),
+        "beyond the line's end (1176.9 rpm)"
+    );
+    assert!(
+        !sp.below_downshift(0, 500.0, 2000.0),
+        "first gear never shifts down"
+    );
     // upshift line: vertical at 1332.87 rpm up to 1199.25 N·m, then to P5
     assert!(sp.above_upshift(g, 1400.0, 1000.0));
     assert!(!sp.above_upshift(g, 1300.0, 500.0));
@@ -260,7 +297,10 @@ fn below_and_above_on_either_side_of_the_lines() {
     assert!(close(upshift_speed_hand(1600.0), 1557.72, 0.02));
     assert!(!sp.above_upshift(g, 1540.0, 1600.0));
     assert!(sp.above_upshift(g, 1575.0, 1600.0));
-    assert!(!sp.above_upshift(11, 2500.0, 0.0), "top gear never shifts up");
+    assert!(
+        !sp.above_upshift(11, 2500.0, 0.0),
+        "top gear never shifts up"
+    );
 }
 
 #[test]
@@ -420,7 +460,11 @@ fn skip_gears_up_at_light_load_and_not_while_coasting() {
     let op = |g: usize| veh.op(g, 12.5, 0.0, 0.0);
     let mut s = shifter(&veh);
     s.set_gear(7).unwrap();
-    assert_eq!(s.next_gear(100.0, false, op), 7, "no upshift while coasting");
+    assert_eq!(
+        s.next_gear(100.0, false, op),
+        7,
+        "no upshift while coasting"
+    );
     assert_eq!(s.next_gear(100.0, true, op), 10);
     let ev = s.last_shift().unwrap();
     assert_eq!((ev.from, ev.to, ev.reason), (7, 10, ShiftReason::Up));
@@ -465,7 +509,10 @@ fn no_downshift_within_ten_seconds_after_an_upshift() {
     s.set_gear(7).unwrap();
     assert_eq!(s.next_gear(100.0, true, |g| veh.op(g, 12.5, 0.0, 0.0)), 10);
     let hard = |g: usize| veh.op(g, 12.5, 1.0, 0.0);
-    assert!(s.polygons().below_downshift(10, hard(10).n_rpm, hard(10).t_in_nm));
+    assert!(
+        s.polygons()
+            .below_downshift(10, hard(10).n_rpm, hard(10).t_in_nm)
+    );
     for t in [104.0, 106.0, 108.0, 110.9] {
         assert_eq!(s.next_gear(t, true, hard), 10, "t = {t}");
     }
@@ -513,7 +560,11 @@ fn acceleration_from_standstill_to_85_kmh_shifts_up_through_the_gears() {
     let mut open_until = f64::NEG_INFINITY;
     let mut min_n = f64::INFINITY;
     while v < 85.0 / 3.6 {
-        assert!(t < 300.0, "did not reach 85 km/h: v = {v} m/s in gear {}", s.gear());
+        assert!(
+            t < 300.0,
+            "did not reach 85 km/h: v = {v} m/s in gear {}",
+            s.gear()
+        );
         let a = if v < 2.0 {
             a_des
         } else if t < open_until {
@@ -535,7 +586,10 @@ fn acceleration_from_standstill_to_85_kmh_shifts_up_through_the_gears() {
     }
     let shifts = gears.len() - 1;
     assert!(shifts <= 12, "{shifts} shifts: {gears:?}");
-    assert!(gears.windows(2).all(|w| w[1] > w[0]), "only upshifts: {gears:?}");
+    assert!(
+        gears.windows(2).all(|w| w[1] > w[0]),
+        "only upshifts: {gears:?}"
+    );
     assert!(*gears.last().unwrap() >= 10, "{gears:?}");
     assert!(min_n >= IDLE, "engine below idle: {min_n} rpm");
 }
@@ -550,11 +604,14 @@ proptest! {
     #[test]
     fn shifts_respect_the_timers(
         steps in prop::collection::vec(
-            (0.1f64..1.5, 3.0f64..26.0, -1.5f64..1.5, -0.06f64..0.08, any::<bool>()),
-            1..150,
+            (0.1f64..1.5, -0.8f64..0.8, -1.5f64..1.5, -0.06f64..0.08, any::<bool>()),
+            1..200,
         ),
         start in 0usize..12,
+        v0 in 3.0f64..26.0,
     ) {
+        // the speed wanders by up to ±0.8 m/s a step (3–26 m/s); demand, grade and the driver's
+        // behaviour are random each step
         let veh = vehicle();
         let set = AmtSettings::default();
         let speeds = EngineSpeeds::of(&veh.engine).unwrap();
@@ -563,8 +620,10 @@ proptest! {
         let ti = set.traction_interruption_s;
         let (mut t, mut last_any, mut last_up, mut last_down) =
             (0.0, f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for (dt, v, a, grade, driving) in steps {
+        let mut v = v0;
+        for (dt, dv, a, grade, driving) in steps {
             t += dt;
+            v = (v + dv).clamp(3.0, 26.0);
             let op = |g: usize| veh.op(g, v, a, grade);
             let before = s.gear();
             let n_before = op(before).n_rpm;

@@ -180,8 +180,9 @@ impl EngineSpeeds {
     /// Check 0 < idle < rated < n95h.
     pub fn validate(&self) -> Result<()> {
         check_positive("engine_speeds.idle_rpm", self.idle_rpm)?;
-        if !(self.rated_rpm > self.idle_rpm && self.n95h_rpm > self.rated_rpm)
-            || !self.n95h_rpm.is_finite()
+        if !(self.rated_rpm > self.idle_rpm
+            && self.n95h_rpm > self.rated_rpm
+            && self.n95h_rpm.is_finite())
         {
             return Err(Error::invalid(
                 "engine_speeds",
@@ -216,11 +217,17 @@ impl ShiftLine {
     /// finite, at least two, in non-decreasing speed and, at equal speed, increasing torque.
     pub fn new(field: &str, points: Vec<(f64, f64)>) -> Result<Self> {
         if points.len() < 2 {
-            return Err(Error::invalid(field, "a shift line needs at least 2 points"));
+            return Err(Error::invalid(
+                field,
+                "a shift line needs at least 2 points",
+            ));
         }
         for (i, p) in points.iter().enumerate() {
             if !(p.0.is_finite() && p.1.is_finite()) {
-                return Err(Error::invalid(field, format!("point {} is not finite", i + 1)));
+                return Err(Error::invalid(
+                    field,
+                    format!("point {} is not finite", i + 1),
+                ));
             }
             if i > 0 {
                 let q = points[i - 1];
@@ -465,7 +472,7 @@ fn segment_intersection(
     let u = ((r.0 - p.0) * dy2 - (r.1 - p.1) * dx2) / den;
     let v = ((r.0 - p.0) * dy1 - (r.1 - p.1) * dx1) / den;
     let ok = |z: f64| (-1e-9..=1.0 + 1e-9).contains(&z);
-    (ok(u) && ok(v)).then(|| (p.0 + u * dx1, p.1 + u * dy1))
+    (ok(u) && ok(v)).then_some((p.0 + u * dx1, p.1 + u * dy1))
 }
 
 /// Whether `m` lies on the segment a→b (within the polygon tolerance).
@@ -663,7 +670,10 @@ impl ShiftPolygons {
             let r = gear_ratios[g] / gear_ratios[g + 1];
             let map = |p: (f64, f64)| (p.0 * r * (1.0 + SHIFT_POLYGON_RPM_MARGIN), p.1 / r);
             let (p2m, p3m, p6m) = (map(pp.p2), map(pp.p3), map(pp.p6));
-            let p3m_ext = (p6m.0 + (t_top - p6m.1) * (p3m.0 - p6m.0) / (p3m.1 - p6m.1), t_top);
+            let p3m_ext = (
+                p6m.0 + (t_top - p6m.1) * (p3m.0 - p6m.0) / (p3m.1 - p6m.1),
+                t_top,
+            );
             let mut pts = envelope_higher_speed(&[pp.p4, pp.p7, pp.p5], &[p2m, p6m, p3m_ext]);
             if let Some(Some(n_max)) = max_input_speed_rpm.get(g) {
                 check_positive(&format!("max_input_speed_rpm[{g}]"), *n_max)?;
@@ -734,7 +744,9 @@ impl ShiftPolygons {
 // =============================================================================================
 
 /// What the caller reports for a candidate gear at the current step (the operating point if the
-/// gearbox were in that gear).
+/// gearbox were in that gear). As in VECTO, the demand is the one the driver can have in that
+/// gear: when the wanted acceleration exceeds full load, the torque and power are those of full
+/// load (the driver backs off), so `t_in_nm` and `p_eng_w` never exceed the full-load values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearOp {
     /// Gearbox input (engine-side) speed in this gear \[rpm\]: output speed × ratio.
@@ -1091,11 +1103,7 @@ impl AmtShifter {
     /// and its downshift line (VECTO's skip-gear check).
     fn skip_reserve(&self, gear: usize, o: &GearOp) -> f64 {
         let w = rpm_to_radps(o.n_rpm);
-        let t_fl = if w > 0.0 {
-            o.p_full_load_w / w
-        } else {
-            0.0
-        };
+        let t_fl = if w > 0.0 { o.p_full_load_w / w } else { 0.0 };
         let t_ds = self
             .polygons
             .down(gear)
@@ -1301,7 +1309,12 @@ mod tests {
         let c = clip_at_speed(&pts, 1500.0);
         assert_eq!(
             c,
-            vec![(1000.0, -300.0), (1000.0, 500.0), (1500.0, 1500.0), (1500.0, 2500.0)]
+            vec![
+                (1000.0, -300.0),
+                (1000.0, 500.0),
+                (1500.0, 1500.0),
+                (1500.0, 2500.0)
+            ]
         );
         assert_eq!(clip_at_speed(&pts, 2500.0), pts.to_vec());
     }
