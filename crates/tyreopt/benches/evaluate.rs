@@ -34,6 +34,7 @@ fn bench_evaluate(c: &mut Criterion) {
                 comp.vehicle(),
                 &comp.tables().driveline,
                 comp.tables().optimal.as_ref(),
+                None,
                 p.drive(),
                 &mut (),
             ))

@@ -40,6 +40,7 @@ use crate::mission::Cycle;
 use crate::truck::Powertrain;
 pub use crate::truck::driveline::{Driveline, EnginePoint, OptimalTable, TABLE_NP, TABLE_NW};
 use crate::truck::gearbox::{ShiftSpeeds, ShiftStrategy};
+use crate::truck::shift_polygon::{AmtShifter, GearOp};
 use crate::tyre::SpeedTable;
 use crate::tyre::wear::WearModel;
 use crate::units::{G, radps_to_rpm};
@@ -373,13 +374,14 @@ pub fn simulate<R: Recorder>(
     veh: &Vehicle,
     dl: &Driveline,
     table: Option<&OptimalTable>,
+    amt: Option<&AmtShifter>,
     fit: &Prepared,
     rec: &mut R,
 ) -> DriveResult {
     let strategy = veh.powertrain.shift.strategy;
     let table = match strategy {
         ShiftStrategy::FuelOptimal => table,
-        ShiftStrategy::Thesis => None,
+        ShiftStrategy::Thesis | ShiftStrategy::VectoAmt => None,
     };
     if let Some(tab) = table
         && !R::ACTIVE
@@ -392,7 +394,7 @@ pub fn simulate<R: Recorder>(
     {
         return simulate_quiet(cyc, veh, dl, tab, fit);
     }
-    simulate_general(cyc, veh, dl, table, fit, rec)
+    simulate_general(cyc, veh, dl, table, amt, fit, rec)
 }
 
 /// Standstill at the cycle's stops: the engine idles with the auxiliaries (standstill time,
@@ -622,12 +624,13 @@ fn simulate_quiet(
     out
 }
 
-/// [`simulate`] for every case (traces, direct choice, the thesis schedule).
+/// [`simulate`] for every case (traces, direct choice, the thesis schedule, VECTO's AMT).
 fn simulate_general<R: Recorder>(
     cyc: &Cycle,
     veh: &Vehicle,
     dl: &Driveline,
     table: Option<&OptimalTable>,
+    amt: Option<&AmtShifter>,
     fit: &Prepared,
     rec: &mut R,
 ) -> DriveResult {
@@ -646,6 +649,7 @@ fn simulate_general<R: Recorder>(
     let trailer = fit.trailer.as_ref();
     let inv_nt = trailer.map_or(0.0, |t| 1.0 / f64::from(t.n_tyres));
     let direct = table.is_none();
+    let mut amt = amt.cloned();
     let mut out = standstill(cyc, dl);
     let mut gear = 0usize;
     let mut t = 0.0;
@@ -786,6 +790,20 @@ fn simulate_general<R: Recorder>(
                     ShiftStrategy::FuelOptimal => {
                         dl.fuel_optimal_accel(w_wheel, t_wheel, alpha_wheel)
                     }
+                    ShiftStrategy::VectoAmt => match amt.as_mut() {
+                        Some(s) => {
+                            let g = vecto_amt_gear(
+                                s,
+                                dl,
+                                t,
+                                cyc.v_node_mps[i] <= 0.0,
+                                (w_wheel, t_wheel, alpha_wheel),
+                                (f_wheel - m_eff * cyc.accel_mps2[i], m_eff, r_drive),
+                            );
+                            dl.point_accel(g, w_wheel, t_wheel, alpha_wheel)
+                        }
+                        None => dl.fuel_optimal_accel(w_wheel, t_wheel, alpha_wheel),
+                    },
                 };
                 gear = e.gear;
                 let fln = if R::ACTIVE {
@@ -888,6 +906,51 @@ fn simulate_general<R: Recorder>(
     out
 }
 
+/// VECTO's AMT choice for one cell: the start gear when the cell starts from standstill, else
+/// the shifter's next gear. `(w_wheel, t_wheel, alpha_wheel)` [rad/s, N·m, rad/s²] is the
+/// demand; `(f_res, m_eff, r)` [N, kg, m] the resistances without inertia, the effective mass
+/// and the wheel radius (for the acceleration a gear can give at full load). A gear's demand is
+/// capped at full load (the driver backs off, as the shifter expects).
+fn vecto_amt_gear(
+    s: &mut AmtShifter,
+    dl: &Driveline,
+    t_s: f64,
+    from_stop: bool,
+    (w_wheel, t_wheel, alpha_wheel): (f64, f64, f64),
+    (f_res, m_eff, r): (f64, f64, f64),
+) -> usize {
+    let op = |w: f64, t: f64, alpha: f64| {
+        move |g: usize| -> GearOp {
+            let e = dl.point_accel(g, w, t, alpha);
+            let fl = dl.engine.full_load_nm(e.n_rpm);
+            let w_e = e.power_w / e.torque_nm.abs().max(1e-9);
+            let w_e = if w_e.is_finite() && w_e > 0.0 {
+                w_e
+            } else {
+                crate::units::rpm_to_radps(e.n_rpm)
+            };
+            let tq = e.torque_nm.min(fl);
+            let f_full = (fl - dl.aux_w / w_e) * dl.total_ratio[g] * dl.efficiency[g] / r;
+            GearOp {
+                n_rpm: radps_to_rpm(w * dl.total_ratio[g]),
+                t_in_nm: tq,
+                p_eng_w: tq * w_e,
+                p_full_load_w: fl * w_e,
+                accel_possible_mps2: (f_full - f_res) / m_eff,
+            }
+        }
+    };
+    if from_stop {
+        let st = s.settings().clone();
+        let (v0, a0) = (st.start_speed_mps, st.start_acceleration_mps2);
+        let t0 = (f_res + m_eff * a0) * r;
+        s.start_gear(t_s, op(v0 / r, t0, a0 / r))
+    } else {
+        let driving = t_wheel > 0.0;
+        s.next_gear(t_s, driving, op(w_wheel, t_wheel, alpha_wheel))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -926,8 +989,8 @@ mod tests {
             let table = c.tables().optimal.as_ref();
             assert!(table.is_some());
             assert!(prep.front.speed_terms.on_grid(c.cycle().speed_grid));
-            let fast = simulate(c.cycle(), c.vehicle(), dl, table, prep, &mut ());
-            let general = simulate_general(c.cycle(), c.vehicle(), dl, table, prep, &mut ());
+            let fast = simulate(c.cycle(), c.vehicle(), dl, table, None, prep, &mut ());
+            let general = simulate_general(c.cycle(), c.vehicle(), dl, table, None, prep, &mut ());
             assert_eq!(fast, general, "{}", s.mission.name);
         }
     }

@@ -84,17 +84,30 @@ fn every_shipped_vecto_file_parses() {
             "vgbx" => Some(formats::read_vgbx_file(p).map(|g| g.loss_map_files.len())),
             "vveh" => Some(formats::read_vveh_file(p).map(|v| v.axles.len())),
             "veng" => Some(formats::read_veng_file(p).map(|_| 1)),
+            "vrlm" => Some(
+                tyreopt::formats::load::read_bytes(p)
+                    .and_then(|b| formats::vecto::parse_vrlm(&b, &name))
+                    .map(|m| m.speed_rpm.len()),
+            ),
+            // VECTO 3.0.1's summary (the 12 t truck) has other column names: not read
+            "vsum" if name.contains("vecto3.0.1") => None,
+            "vsum" => Some(
+                tyreopt::formats::load::read_bytes(p)
+                    .and_then(|b| formats::vsum::parse_vsum(&b, &name))
+                    .map(|r| r.len()),
+            ),
             _ => None,
         };
         let Some(rows) = rows else { continue };
         let rows = rows.unwrap_or_else(|e| panic!("{name}: {e}"));
         // The CSV readers keep every data row.
-        if !matches!(ext, "vgbx" | "vveh" | "veng") {
+        if !matches!(ext, "vgbx" | "vveh" | "veng" | "vsum") {
             assert_eq!(rows, count_rows(p), "{name}");
         }
         *counts.entry(ext.to_string()).or_insert(0usize) += 1;
     }
-    // The shipped set (SOURCE.md): 3 cycles, 4 maps, 4 curves, 8 loss maps, 1 vacc, 4 of each JSON.
+    // The shipped set (SOURCE.md): 3 cycles, 4 maps, 4 curves, 8 loss maps + 19 recovered ones
+    // (13 Class 5, 6 Class 2), 1 retarder map, 2 VECTO 3.x summaries, 1 vacc, 4 of each JSON.
     let expected: Vec<(String, usize)> = [
         ("vacc", 1),
         ("vdri", 3),
@@ -102,7 +115,9 @@ fn every_shipped_vecto_file_parses() {
         ("vfld", 4),
         ("vgbx", 4),
         ("vmap", 4),
-        ("vtlm", 8),
+        ("vrlm", 1),
+        ("vsum", 2),
+        ("vtlm", 27),
         ("vveh", 4),
     ]
     .iter()

@@ -136,10 +136,18 @@ fn fast_loop_equals_general_loop_with_a_semitrailer() {
     let p = c.prepare(&i.fitment).unwrap();
     let dl = &c.tables().driveline;
     let table = c.tables().optimal.as_ref();
-    let fast = simulate(c.cycle(), c.vehicle(), dl, table, p.drive(), &mut ());
+    let fast = simulate(c.cycle(), c.vehicle(), dl, table, None, p.drive(), &mut ());
     // a recorder forces the general loop; the result must be the same bit for bit
     let mut steps = Vec::new();
-    let general = simulate(c.cycle(), c.vehicle(), dl, table, p.drive(), &mut steps);
+    let general = simulate(
+        c.cycle(),
+        c.vehicle(),
+        dl,
+        table,
+        None,
+        p.drive(),
+        &mut steps,
+    );
     assert_eq!(fast, general);
     // and the direct gear choice agrees within the table's interpolation
     let d = c.clone().with_engine_mode(EngineMode::Direct);

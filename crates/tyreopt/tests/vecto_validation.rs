@@ -1,4 +1,6 @@
-//! VECTO's own generic Class 5 tractor (VECTO 3.x declaration files, `data/vecto/
+//! The constant-efficiency option (`VectoLossModel::Efficiencies`, fuel-optimal gears, the
+//! engine's inertia as a constant mass share): VECTO's own generic Class 5 tractor (VECTO 3.x
+//! declaration files, `data/vecto/
 //! class5-tractor-4x2_vecto3.x/`) run through tyreopt on the LongHaul cycle, compared with
 //! VECTO's published results in `Class5_Tractor_DECL.vsum` (rows 3-0, 3-1, 3-2: payload 0,
 //! 19 300 kg reference, 24 271 kg full; + 7 500 kg semitrailer).
@@ -116,6 +118,10 @@ fn options(payload_kg: f64, crosswind: CrossWind) -> VectoVehicleOptions {
             direct: g40("Direct Gear.vtlm"),
         }),
         crosswind,
+        // this file checks the constant-efficiency option (tests/vecto_parity.rs the maps)
+        loss_model: VectoLossModel::Efficiencies,
+        per_gear_inertia: false,
+        shift: tyreopt::truck::ShiftStrategy::FuelOptimal,
         ..VectoVehicleOptions::group5_longhaul(payload_kg)
     }
 }
@@ -479,7 +485,7 @@ fn class5_longhaul_vs_vecto_vsum() {
             r.e_roll,
             e.grade,
             r.e_grad,
-            e.brake,
+            e.brake + e.engine_drag,
             brake_vecto,
             e.driveline_loss,
             loss_vecto,
@@ -532,9 +538,9 @@ fn class5_longhaul_vs_vecto_vsum() {
         );
         assert!((e.inertia - r.e_inertia).abs() < 0.05);
         assert!(
-            rel(e.brake, brake_vecto).abs() < 0.20,
-            "E_brake {} vs {brake_vecto}",
-            e.brake
+            rel(e.brake + e.engine_drag, brake_vecto).abs() < 0.20,
+            "E_brake + engine drag {} vs {brake_vecto}",
+            e.brake + e.engine_drag
         );
         assert!(
             e.driveline_loss < loss_vecto && e.driveline_loss > 0.5 * loss_vecto,

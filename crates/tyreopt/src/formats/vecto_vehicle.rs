@@ -193,6 +193,8 @@ pub struct VectoVehicleOptions {
     /// declaration inertia, [`vecto_engine_inertia_kg_m2`]); `false`: a constant share of the
     /// mass, the top gear's.
     pub per_gear_inertia: bool,
+    /// Gear choice (VECTO's AMT polygons by default).
+    pub shift: crate::truck::ShiftStrategy,
     /// Files to take in place of those the VECTO files name (file name as written → path),
     /// consulted before the referencing file's own folder: for maps a job names but does not
     /// ship, or ships in another version ([`read_file_overlay`]).
@@ -254,6 +256,7 @@ impl VectoVehicleOptions {
             wheelbase_m: 3.7,
             loss_model: VectoLossModel::Maps,
             per_gear_inertia: true,
+            shift: crate::truck::ShiftStrategy::VectoAmt,
             file_overlay: Vec::new(),
         }
     }
@@ -965,7 +968,10 @@ pub fn load_vecto_vehicle(
             gearbox_efficiency: eta_indirect,
             direct_gear_efficiency: eta_direct,
             final_drive_efficiency: eta_axle,
-            shift: ShiftSettings::default(),
+            shift: ShiftSettings {
+                strategy: opts.shift,
+                ..ShiftSettings::default()
+            },
             gear_loss_maps,
             axle_loss_map,
             retarder,

@@ -26,6 +26,7 @@ impl PreparedFitment<'_> {
             &self.vehicle,
             &c.tables.driveline,
             table,
+            c.tables.amt.as_ref(),
             &self.drive,
             rec,
         );

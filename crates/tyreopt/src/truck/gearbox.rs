@@ -20,17 +20,22 @@ pub enum ShiftStrategy {
     /// at its best operating point, so fuel differences come from the tyre, not from history).
     #[default]
     FuelOptimal,
+    /// VECTO 3.x's AMT strategy: declaration shift polygons from the engine's full-load curve,
+    /// with a minimum time in gear, delays after up- and downshifts, skip gears and early
+    /// upshifts (`truck::shift_polygon`; VECTO jobs use it by default).
+    VectoAmt,
 }
 
 impl std::str::FromStr for ShiftStrategy {
     type Err = String;
-    /// `thesis` or `fuel-optimal`.
+    /// `thesis`, `fuel-optimal` or `vecto-amt`.
     fn from_str(s: &str) -> std::result::Result<Self, String> {
         match s {
             "thesis" => Ok(ShiftStrategy::Thesis),
             "fuel-optimal" => Ok(ShiftStrategy::FuelOptimal),
+            "vecto-amt" => Ok(ShiftStrategy::VectoAmt),
             _ => Err(format!(
-                "shift strategy must be thesis or fuel-optimal, got {s:?}"
+                "shift strategy must be thesis, fuel-optimal or vecto-amt, got {s:?}"
             )),
         }
     }

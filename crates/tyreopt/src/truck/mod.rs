@@ -555,6 +555,9 @@ pub struct TruckTables {
     pub optimal: Option<driveline::OptimalTable>,
     /// Maximum tractive force at the planning wheel \[N\] vs speed [m/s]: best gear at full load.
     pub max_traction: Curve,
+    /// The VECTO AMT shifter in its initial state (the `vecto-amt` strategy only; each run
+    /// starts from a clone).
+    pub amt: Option<shift_polygon::AmtShifter>,
 }
 
 impl std::ops::Deref for Truck {
@@ -678,10 +681,29 @@ impl Truck {
         };
         let max_traction =
             max_traction_curve(&self.spec, &self.engine, self.spec.planning_wheel().0)?;
+        let amt = match self.spec.powertrain.shift.strategy {
+            ShiftStrategy::VectoAmt => {
+                let p = &self.spec.powertrain;
+                let polygons = shift_polygon::ShiftPolygons::declaration(
+                    &self.engine,
+                    &p.gear_ratios,
+                    p.final_drive_ratio,
+                    self.spec.planning_wheel().0,
+                    &[],
+                )?;
+                Some(shift_polygon::AmtShifter::new(
+                    polygons,
+                    shift_polygon::AmtSettings::default(),
+                    shift_polygon::EngineSpeeds::of(&self.engine)?,
+                )?)
+            }
+            _ => None,
+        };
         let t = std::sync::Arc::new(TruckTables {
             driveline,
             optimal,
             max_traction,
+            amt,
         });
         Ok(self.tables.get_or_init(|| t).clone())
     }
