@@ -84,8 +84,9 @@ fn class5_longhaul_term_by_term() {
 }
 
 /// The constant-efficiency option: the efficiencies come from the same maps at one cruise
-/// point (80 km/h in top gear), so over LongHaul gearbox + axle losses land within 15 % of the
-/// maps' (they miss the maps' variation with speed and torque), and there is no retarder drag.
+/// point (80 km/h in top gear) and charge that share on every torque, the high torques of
+/// climbs and drive-offs included, where the maps' loss grows less than in proportion: over
+/// LongHaul they lose 10–25 % more than the maps, and there is no retarder drag.
 #[test]
 fn constant_efficiencies_option_has_cruise_point_losses_and_no_retarder() {
     let maps = rows(VectoLossModel::Maps);
@@ -97,7 +98,7 @@ fn constant_efficiencies_option_has_cruise_point_losses_and_no_retarder() {
             "{} kg: gbx+axl maps {lm:.3}, efficiencies {le:.3} kWh",
             m.loading_kg
         );
-        assert!((le / lm - 1.0).abs() < 0.15, "{le} vs {lm}");
+        assert!(le > lm && le < 1.25 * lm, "{le} vs {lm}");
         assert_eq!(term(e, "e_ret_loss_kwh").0, 0.0);
         assert!(term(m, "e_ret_loss_kwh").0 > 1.0);
     }
