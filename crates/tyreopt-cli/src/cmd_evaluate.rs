@@ -5,7 +5,6 @@ use crate::output;
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
-use tyreopt::FitmentSpec;
 
 #[derive(Args, Debug)]
 pub struct EvaluateArgs {
@@ -92,22 +91,8 @@ pub fn run(a: &EvaluateArgs) -> Result<()> {
         return Ok(());
     }
     let inp = output::inputs(&a.scenario, false)?;
-    let tyre = inp.tyres[0].clone();
     let m = &inp.missions[0];
-    let one = |p: &Option<PathBuf>| -> Result<Option<tyreopt::TyreSpec>> {
-        Ok(match p {
-            Some(p) => Some(tyreopt::scenario::read_tyres(p)?.remove(0)),
-            None => None,
-        })
-    };
-    let rear = one(&a.scenario.rear_tyre)?.unwrap_or_else(|| tyre.clone());
-    let front = one(&a.scenario.steer_tyre)?.unwrap_or(tyre);
-    let trailer = one(&a.scenario.trailer_tyre)?;
-    let fit = inp.fitment(&FitmentSpec {
-        front,
-        rear,
-        trailer,
-    })?;
+    let fit = inp.fitment(&inp.per_position.fitment(&inp.tyres[0]))?;
     let c = inp.compile(m)?;
     let r = if let Some(path) = &a.trace {
         let mut steps: Vec<tyreopt::drive::Step> = Vec::with_capacity(c.cycle().len());

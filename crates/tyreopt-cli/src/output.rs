@@ -30,6 +30,8 @@ pub fn usage(msg: impl Into<String>) -> anyhow::Error {
 pub struct Inputs {
     pub truck: TruckSpec,
     pub tyres: Vec<TyreSpec>,
+    /// The tyres `--steer-tyre`, `--drive-tyre` and `--trailer-tyre` give.
+    pub per_position: PositionTyres,
     pub missions: Vec<MissionSpec>,
     pub options: Options,
     pub loader: Loader,
@@ -86,9 +88,10 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
         (None, None) => scenario::default_truck()?,
     };
     let tyres = match &a.tyre {
-        Some(p) => scenario::read_tyres(p)?,
+        Some(p) => tyre_list(p)?,
         None => scenario::default_tyres()?,
     };
+    let per_position = position_tyres(a, truck.semitrailer.is_some())?;
     let mut missions = if a.mission.is_empty() {
         let d = scenario::default_missions()?;
         if all_missions { d } else { vec![d[0].clone()] }
@@ -133,6 +136,14 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
     }
     let tyre_src = tyre_source(a.tyre.as_deref(), "embedded:tyres.toml");
     check_currencies(&tyres, &tyre_src, &missions, &a.mission)?;
+    for (flag, p, t) in per_position.given() {
+        check_currencies(
+            std::slice::from_ref(t),
+            &format!("{flag} {}", p.display()),
+            &missions,
+            &a.mission,
+        )?;
+    }
     let mut options = Options::default();
     if let Some(m) = a.rrc_model {
         options.rrc_model = m;
@@ -146,10 +157,212 @@ pub fn inputs(a: &ScenarioArgs, all_missions: bool) -> Result<Inputs> {
     Ok(Inputs {
         truck,
         tyres,
+        per_position,
         missions,
         options,
         loader: Loader::new(),
     })
+}
+
+/// A tyre named on the command line: a TOML file, or (when no such file exists) the name of a
+/// tyre of the embedded catalogue or of the default tyres. A name that matches neither reads as
+/// the file it names, so the error is the file's ("not found").
+fn named_tyre(p: &Path) -> Option<TyreSpec> {
+    if p.exists() {
+        return None;
+    }
+    let name = p.to_str()?;
+    let catalogue = tyreopt::study::select::default_catalogue().ok()?;
+    let defaults = scenario::default_tyres().ok()?;
+    catalogue
+        .into_iter()
+        .chain(defaults)
+        .find(|t| t.name == name)
+}
+
+/// `--tyre`: a TOML file (one tyre or a list) or one catalogue name.
+fn tyre_list(p: &Path) -> Result<Vec<TyreSpec>> {
+    match named_tyre(p) {
+        Some(t) => Ok(vec![t]),
+        None => Ok(scenario::read_tyres(p)?),
+    }
+}
+
+/// One tyre for a per-position flag: the first tyre of a TOML file, or a catalogue name.
+fn one_tyre(p: &Path) -> Result<TyreSpec> {
+    Ok(tyre_list(p)?.remove(0))
+}
+
+pub use tyreopt::study::select::Position;
+
+/// The tyres `--steer-tyre`, `--drive-tyre` (`--rear-tyre`) and `--trailer-tyre` give, and
+/// whether the vehicle has the trailer position. The one place the CLI turns those flags into
+/// fitments: every command that evaluates a fitment goes through [`PositionTyres::fitment`]
+/// (or [`PositionTyres::place`] for a tyre that a study varies at one position).
+#[derive(Debug, Clone, Default)]
+pub struct PositionTyres {
+    pub steer: Option<(std::path::PathBuf, TyreSpec)>,
+    pub drive: Option<(std::path::PathBuf, TyreSpec)>,
+    pub trailer: Option<(std::path::PathBuf, TyreSpec)>,
+    /// The vehicle has a semitrailer (the trailer position exists).
+    pub has_trailer: bool,
+}
+
+/// The flag that sets each position's tyre.
+pub fn position_flag(p: Position) -> &'static str {
+    match p {
+        Position::Steer => "--steer-tyre",
+        Position::Drive => "--drive-tyre",
+        Position::Trailer => "--trailer-tyre",
+    }
+}
+
+/// Read the per-position flags; `--trailer-tyre` needs a vehicle with a semitrailer.
+pub fn position_tyres(a: &ScenarioArgs, has_trailer: bool) -> Result<PositionTyres> {
+    if a.trailer_tyre.is_some() && !has_trailer {
+        return Err(usage(
+            "--trailer-tyre: this vehicle has no semitrailer; a rigid takes --steer-tyre and \
+             --drive-tyre (a semitrailer: --vehicle tractor-semitrailer-40t or a truck TOML \
+             with [semitrailer])",
+        ));
+    }
+    let read = |p: &Option<std::path::PathBuf>, flag: &str| -> Result<_> {
+        p.as_ref()
+            .map(|p| {
+                utf8_path(p, flag)?;
+                Ok((p.clone(), one_tyre(p)?))
+            })
+            .transpose()
+    };
+    Ok(PositionTyres {
+        steer: read(&a.steer_tyre, "--steer-tyre")?,
+        drive: read(&a.rear_tyre, "--drive-tyre")?,
+        trailer: read(&a.trailer_tyre, "--trailer-tyre")?,
+        has_trailer,
+    })
+}
+
+impl PositionTyres {
+    /// The positions of the vehicle: steer, drive, and trailer with a semitrailer.
+    pub fn positions(&self) -> Vec<Position> {
+        let mut v = vec![Position::Steer, Position::Drive];
+        if self.has_trailer {
+            v.push(Position::Trailer);
+        }
+        v
+    }
+
+    /// The positions [`Self::fitment`] gives the `--tyre` tyre: those without a flag of their
+    /// own; the trailer's default is the drive tyre, so it is free only when neither
+    /// `--trailer-tyre` nor `--drive-tyre` is given.
+    pub fn free(&self) -> Vec<Position> {
+        self.positions()
+            .into_iter()
+            .filter(|&p| {
+                self.at(p).is_none()
+                    && (p != Position::Trailer || self.at(Position::Drive).is_none())
+            })
+            .collect()
+    }
+
+    /// The tyre its flag gives a position.
+    pub fn at(&self, p: Position) -> Option<&TyreSpec> {
+        match p {
+            Position::Steer => self.steer.as_ref(),
+            Position::Drive => self.drive.as_ref(),
+            Position::Trailer => self.trailer.as_ref(),
+        }
+        .map(|(_, t)| t)
+    }
+
+    /// The flags given: (flag, path, tyre).
+    pub fn given(&self) -> Vec<(&'static str, &Path, &TyreSpec)> {
+        [Position::Steer, Position::Drive, Position::Trailer]
+            .into_iter()
+            .filter_map(|p| {
+                let x = match p {
+                    Position::Steer => self.steer.as_ref(),
+                    Position::Drive => self.drive.as_ref(),
+                    Position::Trailer => self.trailer.as_ref(),
+                }?;
+                Some((position_flag(p), x.0.as_path(), &x.1))
+            })
+            .collect()
+    }
+
+    /// `evaluate`'s rule: `tyre` (the first of `--tyre`) on every position without a flag of
+    /// its own; the trailer (a semitrailer only) takes `--trailer-tyre`, else the drive tyre.
+    pub fn fitment(&self, tyre: &TyreSpec) -> FitmentSpec {
+        let pick = |p: Position| self.at(p).cloned().unwrap_or_else(|| tyre.clone());
+        FitmentSpec {
+            front: pick(Position::Steer),
+            rear: pick(Position::Drive),
+            trailer: if self.has_trailer {
+                self.at(Position::Trailer).cloned()
+            } else {
+                None
+            },
+        }
+    }
+
+    /// [`Self::fitment`] of `base`, with the trailer's tyre written out (a semitrailer only),
+    /// so that changing the drive tyre afterwards leaves the trailer's as it was.
+    pub fn fixed(&self, base: &TyreSpec) -> FitmentSpec {
+        let mut f = self.fitment(base);
+        if self.has_trailer && f.trailer.is_none() {
+            f.trailer = Some(f.rear.clone());
+        }
+        f
+    }
+
+    /// The positions a study's tyre takes: `at`, or (None) every position without a flag of
+    /// its own. A usage error names the flags when that leaves nothing, when `at` is a
+    /// position that also has its own flag, or when `at` is the trailer of a rigid. `what`
+    /// names the study's tyre in messages ("the compared tyres").
+    pub fn varied(&self, at: Option<Position>, what: &str) -> Result<Vec<Position>> {
+        match at {
+            Some(Position::Trailer) if !self.has_trailer => Err(usage(
+                "--position trailer: this vehicle has no semitrailer; allowed: steer, drive \
+                 (a semitrailer: --vehicle tractor-semitrailer-40t)",
+            )),
+            Some(p) if self.at(p).is_some() => Err(usage(format!(
+                "--position {p}: {flag} already fixes the {p} tyre; drop {flag} to put {what} \
+                 there, or choose another position",
+                flag = position_flag(p)
+            ))),
+            Some(p) => Ok(vec![p]),
+            None => {
+                let free = self.free();
+                if free.is_empty() {
+                    let flags: Vec<&str> = self.given().iter().map(|g| g.0).collect();
+                    return Err(usage(format!(
+                        "{} fix every position: nothing is left for {what}; drop one, or name a \
+                         --position (evaluate runs this fitment as it is)",
+                        flags.join(", ")
+                    )));
+                }
+                Ok(free)
+            }
+        }
+    }
+
+    /// `tyre` at the positions `at` (from [`Self::varied`]), the other positions as in
+    /// [`Self::fixed`] of `base`. With every free position varied this is
+    /// [`Self::fitment`] of `tyre`, i.e. what `evaluate --tyre TYRE` with the same flags runs.
+    pub fn place(&self, base: &TyreSpec, tyre: &TyreSpec, at: &[Position]) -> FitmentSpec {
+        if self.free().as_slice() == at {
+            return self.fitment(tyre);
+        }
+        let mut f = self.fixed(base);
+        for &p in at {
+            match p {
+                Position::Steer => f.front = tyre.clone(),
+                Position::Drive => f.rear = tyre.clone(),
+                Position::Trailer => f.trailer = Some(tyre.clone()),
+            }
+        }
+        f
+    }
 }
 
 /// Write `bytes` to `path` atomically (the library's one atomic writer: a temporary file in the
