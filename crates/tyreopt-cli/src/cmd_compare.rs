@@ -25,6 +25,11 @@ pub struct CompareArgs {
     /// mission's economics.annual_km).
     #[arg(long)]
     pub annual_km: Option<f64>,
+    /// Put the compared tyres at one position (steer, drive or trailer), the other positions
+    /// keeping --steer-tyre/--drive-tyre/--trailer-tyre, else the first compared tyre (default:
+    /// every position without a tyre flag of its own, as `evaluate --tyre` would).
+    #[arg(long)]
+    pub position: Option<output::Position>,
 }
 
 /// A tyre that could not be evaluated on a mission, and why.
@@ -39,20 +44,30 @@ pub struct NotEvaluable {
 /// order fixed (mission order, then ascending total cost, ties by input order).
 /// As `reports` was before: every tyre on every mission, now with the tyres that could not be evaluated listed (with the reason) instead of
 /// stopping the comparison. Input errors of the truck or mission still stop it.
-pub fn reports_and_failures(a: &ScenarioArgs) -> Result<(Vec<Report>, Vec<NotEvaluable>)> {
+///
+/// Each compared tyre goes at `position` (None: every position without a tyre flag of its
+/// own), the other positions keep their flags' tyres, else the first compared tyre
+/// ([`output::PositionTyres::place`]): with no `position`, a row is what `evaluate --tyre
+/// TYRE` with the same flags reports.
+pub fn reports_and_failures(
+    a: &ScenarioArgs,
+    position: Option<output::Position>,
+) -> Result<(Vec<Report>, Vec<NotEvaluable>)> {
     let inp = output::inputs(a, true)?;
+    let pt = &inp.per_position;
+    let at = pt.varied(position, "the compared tyres")?;
+    let base = inp.tyres[0].clone();
+    let specs: Vec<FitmentSpec> = inp.tyres.iter().map(|t| pt.place(&base, t, &at)).collect();
     let mut all = Vec::new();
     let mut failed = Vec::new();
     for m in &inp.missions {
         let c = inp.compile(m)?;
         let rrc = inp.rrc()?;
-        let results: Vec<(usize, tyreopt::Result<Report>)> = inp
-            .tyres
+        let results: Vec<(usize, tyreopt::Result<Report>)> = specs
             .par_iter()
             .enumerate()
-            .map(|(i, t)| {
-                let r = tyreopt::Fitment::new(&FitmentSpec::same(t.clone()), &rrc)
-                    .and_then(|f| c.evaluate(&f));
+            .map(|(i, f)| {
+                let r = tyreopt::Fitment::new(f, &rrc).and_then(|f| c.evaluate(&f));
                 (i, r)
             })
             .collect();
@@ -93,12 +108,33 @@ pub fn reports_and_failures(a: &ScenarioArgs) -> Result<(Vec<Report>, Vec<NotEva
 
 /// Every tyre on every mission (the ones that could not be evaluated left out).
 pub fn reports_for(a: &ScenarioArgs) -> Result<Vec<Report>> {
-    Ok(reports_and_failures(a)?.0)
+    Ok(reports_and_failures(a, None)?.0)
+}
+
+/// Whether a report is the one of the tyre named `name`: its fitment's name, or the tyre at a
+/// position the compared tyres took.
+fn is_tyre(r: &Report, name: &str, at: &[String]) -> bool {
+    r.subject.tyre == name
+        || r.axles
+            .iter()
+            .any(|x| x.tyre == name && at.contains(&x.position))
 }
 
 pub fn run(a: &CompareArgs) -> Result<()> {
     crate::sections::check_annual_km(a.annual_km)?;
-    let (rs, failed) = reports_and_failures(&a.scenario)?;
+    let (rs, failed) = reports_and_failures(&a.scenario, a.position)?;
+    // the positions the compared tyres took (for --baseline by tyre name)
+    let at: Vec<String> = match a.position {
+        Some(p) => vec![p.to_string()],
+        None => {
+            let inp = output::inputs(&a.scenario, false)?;
+            inp.per_position
+                .free()
+                .iter()
+                .map(|p| p.to_string())
+                .collect()
+        }
+    };
     if let Some(dir) = &a.html {
         let mut page = crate::html::Page::new("tyreopt compare");
         crate::sections::comparison_sections(&mut page, &rs, a.annual_km);
@@ -110,7 +146,7 @@ pub fn run(a: &CompareArgs) -> Result<()> {
         eprintln!("compare: wrote {}", p.display());
     }
     if let Some(b) = &a.baseline
-        && !rs.iter().any(|r| &r.subject.tyre == b)
+        && !rs.iter().any(|r| is_tyre(r, b, &at))
     {
         return Err(output::usage(format!(
             "--baseline {b:?}: no evaluated tyre of that name"
@@ -120,9 +156,9 @@ pub fn run(a: &CompareArgs) -> Result<()> {
         Format::Json => println!("{}", serde_json::to_string_pretty(&rs)?),
         Format::Csv => print!("{}", output::reports_csv(&rs)?),
         Format::Table => {
-            print!("{}", table(&rs));
+            print!("{}", table(&rs, &at));
             if let Some(b) = &a.baseline {
-                print!("{}", savings(&rs, b));
+                print!("{}", savings(&rs, b, &at));
             }
             for f in &failed {
                 println!("not evaluable on {}: {} — {}", f.mission, f.tyre, f.reason);
@@ -139,7 +175,7 @@ pub fn run(a: &CompareArgs) -> Result<()> {
 
 /// Each tyre's saving against `baseline` on each mission: per truck and year when the mission
 /// gives `annual_km`, else per 100 km (positive = cheaper than the baseline).
-pub fn savings(rs: &[Report], baseline: &str) -> String {
+pub fn savings(rs: &[Report], baseline: &str, at: &[String]) -> String {
     let mut out = String::new();
     let mut missions: Vec<&str> = Vec::new();
     for r in rs {
@@ -149,7 +185,7 @@ pub fn savings(rs: &[Report], baseline: &str) -> String {
     }
     for m in missions {
         let on: Vec<&Report> = rs.iter().filter(|r| r.subject.mission == m).collect();
-        let Some(base) = on.iter().copied().find(|r| r.subject.tyre == baseline) else {
+        let Some(base) = on.iter().copied().find(|r| is_tyre(r, baseline, at)) else {
             continue;
         };
         let cur = &base.cost.currency;
@@ -180,18 +216,35 @@ pub fn savings(rs: &[Report], baseline: &str) -> String {
     out
 }
 
-/// The thesis Table-4-like view, one table per road, fitted to the terminal width.
-pub fn table(rs: &[Report]) -> String {
-    table_width(rs, crate::term::width())
+/// The thesis Table-4-like view, one table per road, fitted to the terminal width; each row is
+/// named by its tyre at the positions `at` the compared tyres took (its fitment's name when
+/// that is ambiguous), and each position's tyre, RRC, life and cost sit under the position.
+pub fn table(rs: &[Report], at: &[String]) -> String {
+    table_width(rs, at, crate::term::width())
 }
 
-fn h(name: &str, unit: &str) -> (String, String) {
-    (name.to_string(), unit.to_string())
+/// The name of a compared row: the one tyre at the positions `at`, else the fitment's name.
+fn row_name(r: &Report, at: &[String]) -> String {
+    let mut names: Vec<&str> = r
+        .axles
+        .iter()
+        .filter(|x| at.contains(&x.position))
+        .map(|x| x.tyre.as_str())
+        .collect();
+    names.dedup();
+    match names.as_slice() {
+        [one] => one.to_string(),
+        _ => r.subject.tyre.clone(),
+    }
+}
+
+fn h(name: &str, unit: &str) -> (String, String, String) {
+    (String::new(), name.to_string(), unit.to_string())
 }
 
 /// [`table`] at a given width.
-pub fn table_width(rs: &[Report], width: usize) -> String {
-    use crate::term::{fixed, grouped, km_per_mm};
+pub fn table_width(rs: &[Report], at: &[String], width: usize) -> String {
+    use crate::term::fixed;
     let mut out = String::new();
     let mut i = 0;
     while i < rs.len() {
@@ -199,63 +252,43 @@ pub fn table_width(rs: &[Report], width: usize) -> String {
         let mission = rs[i].subject.mission.clone();
         let cur = rs[i].cost.currency.clone();
         let per = format!("{cur}/100km");
-        let mut g = crate::term::Grid::new(
-            vec![
-                h("rank", ""),
-                h("tyre", ""),
-                h("total", &per),
-                h("fuel cost", &per),
-                h("wear cost", &per),
-                h("fuel", "L/100km"),
-                h("RRC f/r", "kg/t"),
-                h("tyre price", &cur),
-                h("tread", "mm"),
-                h("wear f/r", "mm/100km"),
-                h("life f/r", "km per mm"),
-                h("life front", "km"),
-                h("life rear", "km"),
-                h("start", "% grade"),
-                h("understeer", "deg/g"),
-                h("ride a_w", "m/s²"),
-                h("ok", ""),
-            ],
-            2,
-        );
+        let positions = crate::term::positions(&rs[i]);
+        let mut header = vec![
+            h("rank", ""),
+            h("tyre", ""),
+            h("total", &per),
+            h("fuel cost", &per),
+            h("wear cost", &per),
+            h("fuel", "L/100km"),
+        ];
+        header.extend(crate::term::position_header(&positions, &cur));
+        header.extend([
+            h("start", "% grade"),
+            h("understeer", "deg/g"),
+            h("ride a_w", "m/s²"),
+            h("ok", ""),
+        ]);
+        let mut g = crate::term::Grid::new_grouped(header, 2);
         let mut rank = 1;
         let start = i;
         while i < rs.len() && rs[i].subject.road == road && rs[i].subject.mission == mission {
             let r = &rs[i];
-            g.row(vec![
+            let mut cells = vec![
                 rank.to_string(),
-                r.subject.tyre.clone(),
+                row_name(r, at),
                 fixed(r.cost.total_per_100km, 2),
                 fixed(r.cost.fuel_per_100km, 2),
                 fixed(r.cost.tyre_per_100km, 2),
                 fixed(r.fuel.l_per_100km, 2),
-                format!(
-                    "{}/{}",
-                    fixed(r.rrc.front_mean * 1000.0, 2),
-                    fixed(r.rrc.rear_mean * 1000.0, 2)
-                ),
-                fixed(r.subject.tyre_price, 0),
-                fixed(r.subject.tread_depth_mm, 1),
-                format!(
-                    "{}/{}",
-                    fixed(r.wear.front_mm_per_100km, 4),
-                    fixed(r.wear.rear_mm_per_100km, 4)
-                ),
-                format!(
-                    "{}/{}",
-                    grouped(km_per_mm(r.wear.front_mm_per_100km)),
-                    grouped(km_per_mm(r.wear.rear_mm_per_100km))
-                ),
-                grouped(r.wear.front_life_km),
-                grouped(r.wear.rear_life_km),
+            ];
+            cells.extend(crate::term::position_cells(r, &positions));
+            cells.extend([
                 fixed(r.constraints.startability.max_grade_pct, 1),
                 fixed(r.constraints.handling.k_us_deg_per_g, 2),
                 fixed(r.constraints.ride.aw_rms_m_s2, 3),
                 (if r.feasible { "yes" } else { "NO" }).to_string(),
             ]);
+            g.row(cells);
             rank += 1;
             i += 1;
         }
@@ -276,7 +309,7 @@ pub fn table_width(rs: &[Report], width: usize) -> String {
         out.push('\n');
         for r in &rs[start..i] {
             for w in &r.warnings {
-                let label = format!("  warning ({}):", r.subject.tyre);
+                let label = format!("  warning ({}):", row_name(r, at));
                 let n = label.chars().count() + 1;
                 out.push_str(&crate::term::hang(&label, w, n, width));
             }

@@ -25,6 +25,9 @@ pub struct Grid {
     pub rows: Vec<Vec<String>>,
     /// Leading key columns (at least 1 when there are columns).
     pub keys: usize,
+    /// A group label per column (e.g. the axle position), printed above the column names on
+    /// the first column of each group; empty: no group line.
+    pub groups: Vec<String>,
 }
 
 impl Grid {
@@ -34,7 +37,26 @@ impl Grid {
             header,
             rows: Vec::new(),
             keys,
+            groups: Vec::new(),
         }
+    }
+
+    /// A grid whose columns carry a group label each: (group, name, unit); "" for none.
+    pub fn new_grouped(header: Vec<(String, String, String)>, keys: usize) -> Self {
+        let groups = header.iter().map(|(g, _, _)| g.clone()).collect();
+        let header = header.into_iter().map(|(_, n, u)| (n, u)).collect();
+        Grid {
+            groups,
+            ..Grid::new(header, keys)
+        }
+    }
+
+    fn group(&self, c: usize) -> &str {
+        self.groups.get(c).map(String::as_str).unwrap_or("")
+    }
+
+    fn grouped(&self) -> bool {
+        self.groups.iter().any(|g| !g.is_empty())
     }
 
     /// Append a row.
@@ -46,12 +68,26 @@ impl Grid {
         let mut t = Table::new();
         t.load_style(UTF8_FULL_CONDENSED)
             .set_content_arrangement(ContentArrangement::Disabled);
-        t.set_header(cols.iter().map(|&c| {
+        let grouped = self.grouped();
+        t.set_header(cols.iter().enumerate().map(|(i, &c)| {
             let (n, u) = &self.header[c];
-            if u.is_empty() {
-                Cell::new(n)
+            let text = if u.is_empty() {
+                n.clone()
             } else {
-                Cell::new(format!("{n}\n{u}"))
+                format!("{n}\n{u}")
+            };
+            if grouped {
+                // the group's label over its first column (in this table)
+                let g = self.group(c);
+                let first = i == 0 || self.group(cols[i - 1]) != g;
+                let label = if first && !g.is_empty() {
+                    format!("{} ", g.to_uppercase())
+                } else {
+                    String::new()
+                };
+                Cell::new(format!("{label}\n{text}"))
+            } else {
+                Cell::new(text)
             }
         }));
         for r in &self.rows {
@@ -80,8 +116,14 @@ impl Grid {
         t.set_header(head);
         for c in self.keys..self.header.len() {
             let (n, u) = &self.header[c];
-            let label = if u.is_empty() {
+            let g = self.group(c);
+            let n = if g.is_empty() {
                 n.clone()
+            } else {
+                format!("{g} {n}")
+            };
+            let label = if u.is_empty() {
+                n
             } else {
                 format!("{n} [{u}]")
             };
@@ -114,8 +156,20 @@ impl Grid {
             let mut trial = group.clone();
             trial.push(c);
             if group.len() > keys.len() && max_line(&self.table(&trial).to_string()) > width {
-                out.push(self.table(&group).to_string());
+                // Keep a labelled group (a position's columns) together: move its columns
+                // already in this table to the next one, unless the group began it.
+                let g = self.group(c);
+                let mut cut = group.len();
+                while !g.is_empty() && cut > keys.len() && self.group(group[cut - 1]) == g {
+                    cut -= 1;
+                }
+                if cut == keys.len() {
+                    cut = group.len();
+                }
+                out.push(self.table(&group[..cut]).to_string());
+                let moved = group[cut..].to_vec();
                 group = keys.clone();
+                group.extend(moved);
                 group.push(c);
             } else {
                 group = trial;
@@ -126,6 +180,63 @@ impl Grid {
         }
         out.join("\n")
     }
+}
+
+/// The axle positions of a report, in order (steer, drive, and trailer with a semitrailer).
+pub fn positions(r: &tyreopt::Report) -> Vec<String> {
+    let mut v: Vec<String> = Vec::new();
+    for a in &r.axles {
+        if !v.contains(&a.position) {
+            v.push(a.position.clone());
+        }
+    }
+    v
+}
+
+/// The per-position column headers (group = position): tyre, RRC, wear life (km per mm of
+/// tread, and to the minimum depth) and tyre cost per 100 km.
+pub fn position_header(positions: &[String], currency: &str) -> Vec<(String, String, String)> {
+    let mut h = Vec::new();
+    for p in positions {
+        for (n, u) in [
+            ("tyre", String::new()),
+            ("RRC", "kg/t".to_string()),
+            ("wear", "km per mm".to_string()),
+            ("life", "km".to_string()),
+            ("tyre cost", format!("{currency}/100km")),
+        ] {
+            h.push((p.clone(), n.to_string(), u));
+        }
+    }
+    h
+}
+
+/// The cells of [`position_header`] for a report (`—` for a position it does not have).
+pub fn position_cells(r: &tyreopt::Report, positions: &[String]) -> Vec<String> {
+    let mut v = Vec::new();
+    for p in positions {
+        match r.axles.iter().find(|a| &a.position == p) {
+            Some(a) => v.extend([
+                a.tyre.clone(),
+                fixed(a.rrc_mean * 1000.0, 2),
+                grouped(km_per_mm(a.wear_mm_per_100km)),
+                grouped(a.life_km),
+                fixed(a.tyre_cost_per_100km, 2),
+            ]),
+            None => v.extend((0..5).map(|_| "—".to_string())),
+        }
+    }
+    v
+}
+
+/// [`position_cells`] for a fitment that could not be evaluated: the tyre names, `—` else.
+pub fn position_names(names: &[Option<String>]) -> Vec<String> {
+    let mut v = Vec::new();
+    for n in names {
+        v.push(n.clone().unwrap_or_else(|| "—".into()));
+        v.extend((0..4).map(|_| "—".to_string()));
+    }
+    v
 }
 
 fn looks_numeric(s: &str) -> bool {

@@ -105,25 +105,50 @@ pub fn run(
     tyres: &[TyreSpec],
     rrc: &RrcSetup,
 ) -> Result<FleetResult> {
+    run_pinned(truck, missions, weights, tyres, rrc, &select::NO_PINS)
+}
+
+/// [`run`] with some positions pinned ([`select::rank_pinned`]): the fleet tyre is chosen for
+/// the free positions; `fleet_tyre` is then the fitment's name.
+pub fn run_pinned(
+    truck: &Truck,
+    missions: &[Mission],
+    weights: Option<&[f64]>,
+    tyres: &[TyreSpec],
+    rrc: &RrcSetup,
+    pinned: &select::Pinned,
+) -> Result<FleetResult> {
     let w = checked_weights(missions, weights, tyres)?;
     let ranked: Vec<Vec<Ranked>> = missions
         .par_iter()
         .map(|m| {
             let c = compile(truck, m)?;
-            select::rank(&c, rrc, tyres, false)
+            select::rank_pinned(&c, rrc, tyres, false, pinned)
         })
         .collect::<Result<Vec<_>>>()?;
-    // per tyre (catalogue index) and mission: total cost when feasible
-    let cost = |mi: usize, ti: usize| -> Option<f64> {
+    // the tyre that varies sits at the first free position
+    let free = [
+        select::Position::Steer,
+        select::Position::Drive,
+        select::Position::Trailer,
+    ]
+    .into_iter()
+    .find(|&p| pinned[p as usize].is_none())
+    .unwrap_or(select::Position::Steer);
+    let row = |mi: usize, ti: usize| {
         ranked[mi]
             .iter()
-            .find(|r| r.front_index == ti)
+            .find(|r| select::index_at(r, free) == ti)
+    };
+    // per tyre (catalogue index) and mission: total cost when feasible
+    let cost = |mi: usize, ti: usize| -> Option<f64> {
+        row(mi, ti)
             .filter(|r| r.feasible())
             .and_then(|r| r.total_per_100km())
     };
     let wsum: f64 = w.iter().sum();
     let mut fleet: Option<(usize, f64)> = None;
-    for ti in 0..tyres.len() {
+    for ti in (0..tyres.len()).filter(|i| !pinned.contains(&Some(*i))) {
         let mut acc = 0.0;
         let mut ok = true;
         for mi in 0..missions.len() {
@@ -170,7 +195,13 @@ pub fn run(
     }
     Ok(FleetResult {
         missions: out,
-        fleet_tyre: fleet.map(|(ti, _)| tyres[ti].name.clone()),
+        fleet_tyre: fleet.map(|(ti, _)| {
+            if *pinned == select::NO_PINS {
+                tyres[ti].name.clone()
+            } else {
+                row(0, ti).map_or_else(|| tyres[ti].name.clone(), |r| r.name.clone())
+            }
+        }),
         fleet_tyre_total_per_100km: fleet.map(|(_, c)| c),
         per_mission_total_per_100km: all_best.then_some(per_mission / wsum),
         currency,
@@ -189,6 +220,19 @@ pub fn run_per_position(
     tyres: &[TyreSpec],
     rrc: &RrcSetup,
 ) -> Result<FleetResult> {
+    run_per_position_pinned(truck, missions, weights, tyres, rrc, &select::NO_PINS)
+}
+
+/// [`run_per_position`] over the free positions only, the pinned positions keeping their
+/// tyres ([`select::rank_fitment_pinned`]).
+pub fn run_per_position_pinned(
+    truck: &Truck,
+    missions: &[Mission],
+    weights: Option<&[f64]>,
+    tyres: &[TyreSpec],
+    rrc: &RrcSetup,
+    pinned: &select::Pinned,
+) -> Result<FleetResult> {
     let w = checked_weights(missions, weights, tyres)?;
     let compiled: Vec<crate::model::Compiled> = missions
         .par_iter()
@@ -196,9 +240,12 @@ pub fn run_per_position(
         .collect::<Result<Vec<_>>>()?;
     let best: Vec<Vec<Ranked>> = compiled
         .par_iter()
-        .map(|c| select::rank_fitment(c, rrc, tyres, 3))
+        .map(|c| select::rank_fitment_pinned(c, rrc, tyres, 3, pinned))
         .collect::<Result<Vec<_>>>()?;
-    let pos = select::positions(&compiled[0]);
+    let pos: Vec<select::Position> = select::positions(&compiled[0])
+        .into_iter()
+        .filter(|&p| pinned[p as usize].is_none())
+        .collect();
     // start from the best fitment of the heaviest mission (the most constrained one)
     let heaviest = (0..missions.len())
         .max_by(|&a, &b| missions[a].payload_kg.total_cmp(&missions[b].payload_kg))
@@ -219,7 +266,7 @@ pub fn run_per_position(
                 .map(|c| select::rank_position(c, rrc, tyres, base, p))
                 .collect::<Result<Vec<_>>>()?;
             let mut pick: Option<(usize, f64)> = None;
-            for ti in 0..tyres.len() {
+            for ti in (0..tyres.len()).filter(|i| !pinned.contains(&Some(*i))) {
                 let mut acc = 0.0;
                 let ok = per.iter().zip(&w).all(|(rs, wi)| {
                     match rs.iter().find(|r| select::index_at(r, p) == ti) {

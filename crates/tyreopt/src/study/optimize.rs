@@ -22,13 +22,16 @@
 //!   (rim, minimum depth, wheel inertia, label RRC, ISO load) is the base tyre's, its name is
 //!   `optimum`. The groove-depth lower bound is `min_tread_depth_mm + 1 mm` so the design has
 //!   usable tread.
-//! - The same design runs on both axles (the thesis uses one tyre everywhere).
+//! - The same design runs on both axles (the thesis uses one tyre everywhere); with a
+//!   [`Placement`] ([`optimize_at`], [`pareto_at`]) it runs at chosen positions only, the
+//!   others keeping a fixed fitment's tyres.
 
 use crate::error::{Error, Result};
 use crate::model::Compiled;
 use crate::report::Report;
 use crate::surrogate::design::scrambled_halton;
 use crate::tyre::rrc_surrogate::{VALIDITY_LOWER, VALIDITY_UPPER};
+use crate::study::select::Position;
 use crate::tyre::{Fitment, Tyre, TyreSpec};
 use crate::units::psi_to_kpa;
 use rayon::prelude::*;
@@ -665,15 +668,50 @@ pub struct Optimum {
     pub buildable: Option<Buildable>,
 }
 
+/// Where a design runs: the positions `at`, the other positions keeping `fixed`'s tyres. A
+/// `fixed` without a trailer tyre leaves the trailer to the drive tyre (the design's, when
+/// `at` has the drive); give it one to keep the semitrailer's tyre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    /// The fitment at the positions the design does not take.
+    pub fixed: Fitment,
+    /// The positions the design takes.
+    pub at: Vec<Position>,
+}
+
+impl Placement {
+    /// The fitment with `t` at the placement's positions.
+    pub fn fitment(&self, t: Tyre) -> Fitment {
+        let mut f = self.fixed.clone();
+        for p in &self.at {
+            match p {
+                Position::Steer => f.front = t.clone(),
+                Position::Drive => f.rear = t.clone(),
+                Position::Trailer => f.trailer = Some(t.clone()),
+            }
+        }
+        f
+    }
+}
+
+/// The design tyre's fitment: `place`'s, or the same tyre everywhere.
+fn fit(place: Option<&Placement>, t: Tyre) -> Fitment {
+    match place {
+        Some(p) => p.fitment(t),
+        None => Fitment::same(t),
+    }
+}
+
 /// The real model as the solver's `eval`.
 fn model_eval<'a>(
     compiled: &'a Compiled,
     base: &'a Tyre,
     price: &'a PriceModel,
+    place: Option<&'a Placement>,
 ) -> impl Fn(&Design) -> Result<Outcome> + Sync + 'a {
     move |d: &Design| {
         let t = design_tyre(base, d, price)?;
-        Ok(Outcome::of(&compiled.evaluate(&Fitment::same(t))?))
+        Ok(Outcome::of(&compiled.evaluate(&fit(place, t))?))
     }
 }
 
@@ -683,9 +721,10 @@ fn finish(
     settings: &OptimizeSettings,
     sol: &Solution,
     eps: Option<Epsilon>,
+    place: Option<&Placement>,
 ) -> Result<Optimum> {
     let tyre = design_tyre(base, &sol.design, &settings.price)?;
-    let report = compiled.evaluate(&Fitment::same(tyre.clone()))?;
+    let report = compiled.evaluate(&fit(place, tyre.clone()))?;
     let o = Outcome::of(&report);
     let tol = settings.active;
     let mut active = Vec::new();
@@ -730,7 +769,7 @@ fn finish(
             bounds.push(format!("{}=upper", VARIABLE_NAMES[i]));
         }
     }
-    let buildable = buildable(compiled, base, &sol.design, &settings.price)?;
+    let buildable = buildable_at(compiled, base, &sol.design, &settings.price, place)?;
     Ok(Optimum {
         design: sol.design,
         total_per_100km: report.cost.total_per_100km,
@@ -785,9 +824,72 @@ pub fn buildable(
     d: &Design,
     price: &PriceModel,
 ) -> Result<Option<Buildable>> {
+    buildable_at(compiled, base, d, price, None)
+}
+
+/// One axle position a buildable size must fit: its envelope (`None`: the semitrailer's,
+/// which the truck file does not describe), twin or single, tyres, the load on them \[N\].
+struct Slot<'a> {
+    name: &'static str,
+    envelope: Option<&'a crate::truck::Envelope>,
+    twin: bool,
+    tyres: u32,
+    position: Position,
+}
+
+impl Slot<'_> {
+    fn load_n(&self, l: &crate::truck::AxleLoads) -> f64 {
+        match self.position {
+            Position::Steer => l.front_n,
+            Position::Drive => l.rear_n,
+            Position::Trailer => l.trailer_n,
+        }
+    }
+}
+
+/// [`buildable`] for a design at `place`'s positions (`None`: steer and drive, as
+/// [`buildable`]): the size must fit, carry and be rated at those positions only.
+pub fn buildable_at(
+    compiled: &Compiled,
+    base: &Tyre,
+    d: &Design,
+    price: &PriceModel,
+    place: Option<&Placement>,
+) -> Result<Option<Buildable>> {
     use crate::tyre::rating::{SIZE_TABLE, capacity_at_pressure_kg, load_index_kg};
     let t = compiled.truck();
-    let twin_rear = t.tyres_rear >= 4;
+    let at: Vec<Position> = match place {
+        Some(p) => p.at.clone(),
+        None => vec![Position::Steer, Position::Drive],
+    };
+    let slots: Vec<Slot> = at
+        .iter()
+        .filter_map(|&p| {
+            Some(match p {
+                Position::Steer => Slot {
+                    name: "front",
+                    envelope: Some(&t.packaging.front),
+                    twin: false,
+                    tyres: t.tyres_front,
+                    position: p,
+                },
+                Position::Drive => Slot {
+                    name: "rear",
+                    envelope: Some(&t.packaging.rear),
+                    twin: t.tyres_rear >= 4,
+                    tyres: t.tyres_rear,
+                    position: p,
+                },
+                Position::Trailer => Slot {
+                    name: "trailer",
+                    envelope: None,
+                    twin: t.semitrailer.as_ref()?.tyres_per_axle >= 4,
+                    tyres: t.tyres_trailer(),
+                    position: p,
+                },
+            })
+        })
+        .collect();
     let fits = |env: &crate::truck::Envelope, dia: f64, w: f64, rim: f64, twin: bool| {
         let max_w = match (twin, env.dual_spacing_mm) {
             (true, Some(sp)) => env
@@ -803,41 +905,33 @@ pub fn buildable(
     let m0 = t
         .curb_tyre_mass_kg
         .unwrap_or(crate::model::DEFAULT_CURB_TYRE_MASS_KG);
-    let front0_kg = loads.front_n / crate::units::G / f64::from(t.tyres_front);
-    let rear0_kg = loads.rear_n / crate::units::G / f64::from(t.tyres_rear);
-    let mut best: Option<(f64, &crate::tyre::rating::SizeRating, crate::tyre::TyreSize)> = None;
-    for r in &SIZE_TABLE {
-        let z = crate::tyre::parse_tyre_size(r.size)?;
-        if !(fits(
-            &t.packaging.front,
-            z.diameter_mm,
-            z.width_mm,
-            z.rim_in,
-            false,
-        ) && fits(
-            &t.packaging.rear,
-            z.diameter_mm,
-            z.width_mm,
-            z.rim_in,
-            twin_rear,
-        )) {
-            continue;
-        }
-        if twin_rear && r.load_index.dual.is_none() {
-            continue;
-        }
-        // a size that cannot carry its axle's per-tyre load even at its rated pressure (its
-        // own mass included) is not a candidate
-        let dm = r.mass_kg - m0;
-        let rear_li = if twin_rear {
+    let per_tyre_kg =
+        |s: &Slot, l: &crate::truck::AxleLoads| s.load_n(l) / crate::units::G / f64::from(s.tyres);
+    let li_of = |s: &Slot, r: &crate::tyre::rating::SizeRating| {
+        if s.twin {
             r.load_index.dual.unwrap_or(r.load_index.single)
         } else {
             r.load_index.single
-        };
-        if load_index_kg(r.load_index.single)? < front0_kg + dm
-            || load_index_kg(rear_li)? < rear0_kg + dm
-        {
-            continue;
+        }
+    };
+    let mut best: Option<(f64, &crate::tyre::rating::SizeRating, crate::tyre::TyreSize)> = None;
+    'sizes: for r in &SIZE_TABLE {
+        let z = crate::tyre::parse_tyre_size(r.size)?;
+        for s in &slots {
+            if let Some(env) = s.envelope
+                && !fits(env, z.diameter_mm, z.width_mm, z.rim_in, s.twin)
+            {
+                continue 'sizes;
+            }
+            if s.twin && r.load_index.dual.is_none() {
+                continue 'sizes;
+            }
+            // a size that cannot carry its axle's per-tyre load even at its rated pressure
+            // (its own mass included) is not a candidate
+            let dm = r.mass_kg - m0;
+            if load_index_kg(li_of(s, r))? < per_tyre_kg(s, loads) + dm {
+                continue 'sizes;
+            }
         }
         let dist = ((z.diameter_mm - d.diameter_mm) / 50.0).powi(2)
             + ((z.width_mm - d.width_mm) / 20.0).powi(2);
@@ -858,11 +952,6 @@ pub fn buildable(
             p += PRESSURE_STEP_KPA;
         }
         Ok(p.min(p_rated))
-    };
-    let rear_li = if twin_rear {
-        r.load_index.dual.unwrap_or(r.load_index.single)
-    } else {
-        r.load_index.single
     };
     let p_round = (d.pressure_kpa / PRESSURE_STEP_KPA).round() * PRESSURE_STEP_KPA;
     let tread =
@@ -889,18 +978,26 @@ pub fn buildable(
     let provisional = base
         .with_spec(spec.clone())
         .map_err(|e| e.prefixed("tyre"))?;
-    let l = compiled.loads_with(&Fitment::same(provisional));
-    let front_kg = l.front_n / crate::units::G / f64::from(t.tyres_front);
-    let rear_kg = l.rear_n / crate::units::G / f64::from(t.tyres_rear);
-    let p_need = need(front_kg, r.load_index.single)?.max(need(rear_kg, rear_li)?);
+    let l = compiled.loads_with(&fit(place, provisional));
+    let mut p_need = 0.0_f64;
+    for s in &slots {
+        p_need = p_need.max(need(per_tyre_kg(s, &l), li_of(s, r))?);
+    }
     let pressure_kpa = p_round.max(p_need).min(p_rated);
     spec.pressure_kpa = pressure_kpa;
     let tyre = base.with_spec(spec).map_err(|e| e.prefixed("tyre"))?;
-    let report = compiled.evaluate(&Fitment::same(tyre.clone()))?;
+    let report = compiled.evaluate(&fit(place, tyre.clone()))?;
     let binding = if report.feasible {
         let l = &report.constraints.limits;
         let mut b = Vec::new();
-        for (axle, a) in [("front", &l.front), ("rear", &l.rear)] {
+        for s in &slots {
+            let a = match s.position {
+                Position::Steer => Some(&l.front),
+                Position::Drive => Some(&l.rear),
+                Position::Trailer => l.trailer.as_ref(),
+            };
+            let Some(a) = a else { continue };
+            let axle = s.name;
             if a.tyre_load_kg.margin <= 50.0 {
                 b.push(format!(
                     "{axle} load capacity ({:.0} kg spare)",
@@ -938,9 +1035,19 @@ pub fn buildable(
 /// everything that is not a design variable. The result's `feasible` is that of the
 /// re-evaluated design.
 pub fn optimize(compiled: &Compiled, base: &Tyre, settings: &OptimizeSettings) -> Result<Optimum> {
-    let eval = model_eval(compiled, base, &settings.price);
+    optimize_at(compiled, base, settings, None)
+}
+
+/// [`optimize`] with the design at `place`'s positions only (`None`: everywhere).
+pub fn optimize_at(
+    compiled: &Compiled,
+    base: &Tyre,
+    settings: &OptimizeSettings,
+    place: Option<&Placement>,
+) -> Result<Optimum> {
+    let eval = model_eval(compiled, base, &settings.price, place);
     let sol = solve(&eval, settings, Objective::Cost, None)?;
-    finish(compiled, base, settings, &sol, None)
+    finish(compiled, base, settings, &sol, None, place)
 }
 
 /// One point of the cost–fuel Pareto front.
@@ -967,13 +1074,24 @@ pub fn pareto(
     settings: &OptimizeSettings,
     points: usize,
 ) -> Result<Vec<ParetoPoint>> {
+    pareto_at(compiled, base, settings, points, None)
+}
+
+/// [`pareto`] with the design at `place`'s positions only (`None`: everywhere).
+pub fn pareto_at(
+    compiled: &Compiled,
+    base: &Tyre,
+    settings: &OptimizeSettings,
+    points: usize,
+    place: Option<&Placement>,
+) -> Result<Vec<ParetoPoint>> {
     if !(2..=200).contains(&points) {
         return Err(Error::invalid(
             "optimize.pareto_points",
             format!("must be between 2 and 200, got {points}"),
         ));
     }
-    let eval = model_eval(compiled, base, &settings.price);
+    let eval = model_eval(compiled, base, &settings.price, place);
     let cheap = solve(&eval, settings, Objective::Cost, None)?;
     let frugal = solve(&eval, settings, Objective::Fuel, None)?;
     let (f_hi, f_lo) = (
@@ -982,7 +1100,7 @@ pub fn pareto(
     );
     let mut out = vec![ParetoPoint {
         fuel_max_l_per_100km: f_hi,
-        optimum: finish(compiled, base, settings, &cheap, None)?,
+        optimum: finish(compiled, base, settings, &cheap, None, place)?,
     }];
     if f_hi - f_lo > 1e-9 {
         for k in 1..points {
@@ -992,7 +1110,7 @@ pub fn pareto(
             let s = solve(&eval, settings, Objective::Cost, e)?;
             out.push(ParetoPoint {
                 fuel_max_l_per_100km: eps,
-                optimum: finish(compiled, base, settings, &s, e)?,
+                optimum: finish(compiled, base, settings, &s, e, place)?,
             });
         }
     }

@@ -286,16 +286,67 @@ pub fn rank(
     tyres: &[TyreSpec],
     pairs: bool,
 ) -> Result<Vec<Ranked>> {
+    rank_pinned(compiled, rrc, tyres, pairs, &NO_PINS)
+}
+
+/// Catalogue indices pinned per position (steer, drive, trailer); `None`: the position is
+/// ranked. A pinned tyre is not a candidate at the free positions.
+pub type Pinned = [Option<usize>; 3];
+
+/// Nothing pinned.
+pub const NO_PINS: Pinned = [None; 3];
+
+fn pin(mut x: FitmentIndex, pinned: &Pinned) -> FitmentIndex {
+    for k in 0..3 {
+        if let Some(i) = pinned[k] {
+            x[k] = i;
+        }
+    }
+    x
+}
+
+/// The candidate tyres: every index that is not pinned somewhere.
+fn candidates(n: usize, pinned: &Pinned) -> Vec<usize> {
+    (0..n).filter(|i| !pinned.contains(&Some(*i))).collect()
+}
+
+fn check_pins(tyres: &[TyreSpec], pinned: &Pinned) -> Result<()> {
     if tyres.is_empty() {
         return Err(Error::invalid("catalogue", "no tyres to rank"));
     }
-    let idx: Vec<FitmentIndex> = if pairs {
-        (0..tyres.len())
-            .flat_map(|f| (0..tyres.len()).map(move |r| [f, r, r]))
+    if pinned.iter().flatten().any(|&i| i >= tyres.len()) {
+        return Err(Error::invalid(
+            "pinned tyres",
+            "indices must be within the catalogue",
+        ));
+    }
+    Ok(())
+}
+
+/// [`rank`] with some positions pinned: each candidate (or pair of candidates) at the free
+/// positions, the pinned positions keeping their tyres.
+pub fn rank_pinned(
+    compiled: &Compiled,
+    rrc: &RrcSetup,
+    tyres: &[TyreSpec],
+    pairs: bool,
+    pinned: &Pinned,
+) -> Result<Vec<Ranked>> {
+    check_pins(tyres, pinned)?;
+    let c = candidates(tyres.len(), pinned);
+    if c.is_empty() {
+        return Err(Error::invalid("catalogue", "no tyres to rank"));
+    }
+    let mut idx: Vec<FitmentIndex> = if pairs {
+        c.iter()
+            .flat_map(|&f| c.iter().map(move |&r| [f, r, r]))
+            .map(|x| pin(x, pinned))
             .collect()
     } else {
-        (0..tyres.len()).map(|i| [i, i, i]).collect()
+        c.iter().map(|&i| pin([i, i, i], pinned)).collect()
     };
+    let mut seen = std::collections::HashSet::new();
+    idx.retain(|x| seen.insert(*x));
     Ok(rank_indices(compiled, rrc, tyres, &idx))
 }
 
@@ -348,7 +399,7 @@ pub fn positions(compiled: &Compiled) -> Vec<Position> {
 }
 
 /// Evaluate the fitments `idx` (catalogue indices per position) and rank them.
-fn rank_indices(
+pub fn rank_indices(
     compiled: &Compiled,
     rrc: &RrcSetup,
     tyres: &[TyreSpec],
@@ -477,21 +528,42 @@ pub fn rank_fitment(
     tyres: &[TyreSpec],
     keep: usize,
 ) -> Result<Vec<Ranked>> {
-    let same = rank(compiled, rrc, tyres, false)?;
-    let i0 = same[0].front_index;
-    let mut base: FitmentIndex = [i0, i0, i0];
-    let pos = positions(compiled);
+    rank_fitment_pinned(compiled, rrc, tyres, keep, &NO_PINS)
+}
+
+/// [`rank_fitment`] over the free positions only, the pinned positions keeping their tyres.
+pub fn rank_fitment_pinned(
+    compiled: &Compiled,
+    rrc: &RrcSetup,
+    tyres: &[TyreSpec],
+    keep: usize,
+    pinned: &Pinned,
+) -> Result<Vec<Ranked>> {
+    let same = rank_pinned(compiled, rrc, tyres, false, pinned)?;
+    let cands = candidates(tyres.len(), pinned);
+    let pos: Vec<Position> = positions(compiled)
+        .into_iter()
+        .filter(|&p| pinned[p as usize].is_none())
+        .collect();
+    let Some(&p0) = pos.first() else {
+        // every position pinned: the one fitment
+        return Ok(same);
+    };
+    let i0 = index_at(&same[0], p0);
+    let mut base: FitmentIndex = pin([i0, i0, i0], pinned);
     let mut last: Vec<Vec<Ranked>> = vec![Vec::new(); pos.len()];
+    let candidate = |x: &Ranked, p: Position| cands.contains(&index_at(x, p));
     for _round in 0..4 {
         let mut changed = false;
         for (j, &p) in pos.iter().enumerate() {
             let r = rank_position(compiled, rrc, tyres, base, p)?;
-            let best = &r[0];
             let k = p as usize;
-            let bi = index_at(best, p);
-            if best.report.is_some() && bi != base[k] {
-                base[k] = bi;
-                changed = true;
+            if let Some(best) = r.iter().find(|x| candidate(x, p)) {
+                let bi = index_at(best, p);
+                if best.report.is_some() && bi != base[k] {
+                    base[k] = bi;
+                    changed = true;
+                }
             }
             last[j] = r;
         }
@@ -500,28 +572,24 @@ pub fn rank_fitment(
         }
     }
     let keep = keep.max(1);
-    let top: Vec<Vec<usize>> = pos
-        .iter()
-        .zip(&last)
-        .map(|(&p, r)| {
-            let k = p as usize;
-            let mut v: Vec<usize> = r
-                .iter()
-                .filter(|x| x.report.is_some())
-                .take(keep)
-                .map(|x| index_at(x, p))
-                .collect();
-            if !v.contains(&base[k]) {
-                v.push(base[k]);
-            }
-            v
-        })
-        .collect();
+    let mut choices: [Vec<usize>; 3] = [vec![base[0]], vec![base[1]], vec![base[2]]];
+    for (&p, r) in pos.iter().zip(&last) {
+        let k = p as usize;
+        let mut v: Vec<usize> = r
+            .iter()
+            .filter(|x| x.report.is_some() && candidate(x, p))
+            .take(keep)
+            .map(|x| index_at(x, p))
+            .collect();
+        if !v.contains(&base[k]) {
+            v.push(base[k]);
+        }
+        choices[k] = v;
+    }
     let mut idx: Vec<FitmentIndex> = Vec::new();
-    let trailer_top = top.get(2).cloned().unwrap_or_else(|| vec![base[2]]);
-    for &f in &top[0] {
-        for &r in &top[1] {
-            for &t in &trailer_top {
+    for &f in &choices[0] {
+        for &r in &choices[1] {
+            for &t in &choices[2] {
                 idx.push([f, r, t]);
             }
         }

@@ -13,14 +13,17 @@
 //! The generic path (`truck.cd_a_m2`, `mission.air_density_kg_m3`, `tyre.price`, …) works on
 //! the serialised scenario: the [`Scenario`] becomes a `serde_json::Value`, the field is set and
 //! the value is deserialised back, so every numeric input is reachable and the usual
-//! validation applies. `tyre.X` sets the field on both axles' tyres; `fitment.front.X` /
-//! `fitment.rear.X` on one.
+//! validation applies. `tyre.X` sets the field on every position's tyre (steer, drive, and the
+//! semitrailer's when the fitment names one); `fitment.front.X` / `fitment.rear.X` on one.
+//! [`run_with_progress_at`] / [`SweepParam::apply_at`] / [`markers_at`] act on chosen
+//! positions only, the other positions keeping the base fitment's tyres.
 
 use crate::error::{Error, Result};
 use crate::formats::load::Loader;
 use crate::model::compile;
 use crate::report::Report;
 use crate::scenario::Scenario;
+use crate::study::select::Position;
 use crate::study::{RESPONSE_COLUMNS, Responses};
 use crate::tyre::{Fitment, FitmentSpec, TyreSpec};
 use rayon::prelude::*;
@@ -149,6 +152,18 @@ impl SweepParam {
     /// Set the parameter to `value` in a scenario. Errors name the parameter (or path) and what
     /// is allowed; out-of-range values are caught later by the model's own validation.
     pub fn apply(&self, s: &mut Scenario, value: f64) -> Result<()> {
+        self.apply_inner(s, value, None)
+    }
+
+    /// [`Self::apply`], a tyre property set only at the positions `at` (the others keep the
+    /// base fitment's tyres; the semitrailer's tyre is written out first when the fitment
+    /// leaves it to the drive tyre, so a drive-only sweep leaves the trailer as it was). Other
+    /// parameters ignore `at`.
+    pub fn apply_at(&self, s: &mut Scenario, value: f64, at: &[Position]) -> Result<()> {
+        self.apply_inner(s, value, Some(at))
+    }
+
+    fn apply_inner(&self, s: &mut Scenario, value: f64, at: Option<&[Position]>) -> Result<()> {
         if !value.is_finite() {
             return Err(Error::invalid(
                 self.key(),
@@ -164,10 +179,18 @@ impl SweepParam {
             | SweepParam::Diameter
             | SweepParam::Width
             | SweepParam::Groove => {
-                set_tyre(self, &mut s.fitment.front, value);
-                set_tyre(self, &mut s.fitment.rear, value);
+                for p in tyre_targets(s, at) {
+                    set_tyre(self, position_tyre(&mut s.fitment, p), value);
+                }
             }
-            SweepParam::Path(p) => set_path(s, p, value)?,
+            SweepParam::Path(p) => {
+                let targets = if p.starts_with("tyre.") {
+                    tyre_targets(s, at)
+                } else {
+                    Vec::new()
+                };
+                set_path(s, p, value, &targets)?
+            }
         }
         Ok(())
     }
@@ -294,6 +317,39 @@ pub fn unit_of_key(key: &str) -> &'static str {
         .unwrap_or("as in the input file")
 }
 
+/// The positions a tyre property is set at: `at`, or every position of the fitment (steer,
+/// drive, and the trailer when the fitment names its tyre; otherwise it follows the drive
+/// tyre). With `at`, a trailer left to the drive tyre is written out first on a truck with a
+/// semitrailer (or when `at` names it), so only the positions in `at` change.
+fn tyre_targets(s: &mut Scenario, at: Option<&[Position]>) -> Vec<Position> {
+    match at {
+        None => {
+            let mut v = vec![Position::Steer, Position::Drive];
+            if s.fitment.trailer.is_some() {
+                v.push(Position::Trailer);
+            }
+            v
+        }
+        Some(at) => {
+            if s.fitment.trailer.is_none()
+                && (s.truck.semitrailer.is_some() || at.contains(&Position::Trailer))
+            {
+                s.fitment.trailer = Some(s.fitment.rear.clone());
+            }
+            at.to_vec()
+        }
+    }
+}
+
+/// The tyre spec at a position (the trailer's written out when absent).
+fn position_tyre(f: &mut FitmentSpec, p: Position) -> &mut TyreSpec {
+    match p {
+        Position::Steer => &mut f.front,
+        Position::Drive => &mut f.rear,
+        Position::Trailer => f.trailer.get_or_insert_with(|| f.rear.clone()),
+    }
+}
+
 fn set_tyre(p: &SweepParam, t: &mut TyreSpec, v: f64) {
     match p {
         SweepParam::Pressure => t.pressure_kpa = v,
@@ -343,14 +399,22 @@ fn set_json(
 }
 
 /// Set a numeric field by dotted path through the serialised scenario.
-fn set_path(s: &mut Scenario, path: &str, v: f64) -> Result<()> {
+/// `tyre.X` is set at the positions `tyres`.
+fn set_path(s: &mut Scenario, path: &str, v: f64, tyres: &[Position]) -> Result<()> {
     let root = serde_json::to_value(&*s).map_err(|e| Error::invalid(path, e.to_string()))?;
     let segs: Vec<&str> = path.split('.').collect();
     let targets: Vec<Vec<&str>> = if segs[0] == "tyre" {
-        vec![
-            [&["fitment", "front"], &segs[1..]].concat(),
-            [&["fitment", "rear"], &segs[1..]].concat(),
-        ]
+        tyres
+            .iter()
+            .map(|p| {
+                let key = match p {
+                    Position::Steer => "front",
+                    Position::Drive => "rear",
+                    Position::Trailer => "trailer",
+                };
+                [&["fitment", key], &segs[1..]].concat()
+            })
+            .collect()
     } else {
         vec![segs.clone()]
     };
@@ -445,6 +509,28 @@ pub fn run_with_progress(
     values: &[f64],
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepPoint>> {
+    run_inner(base, param, values, None, done)
+}
+
+/// [`run_with_progress`] with a tyre property set only at the positions `at`
+/// ([`SweepParam::apply_at`]).
+pub fn run_with_progress_at(
+    base: &Scenario,
+    param: &SweepParam,
+    values: &[f64],
+    at: &[Position],
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepPoint>> {
+    run_inner(base, param, values, Some(at), done)
+}
+
+fn run_inner(
+    base: &Scenario,
+    param: &SweepParam,
+    values: &[f64],
+    at: Option<&[Position]>,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepPoint>> {
     if values.is_empty() {
         return Err(Error::invalid("sweep.values", "needs at least one value"));
     }
@@ -452,7 +538,7 @@ pub fn run_with_progress(
         .iter()
         .map(|&v| {
             let mut s = base.clone();
-            param.apply(&mut s, v)?;
+            param.apply_inner(&mut s, v, at)?;
             Ok(s)
         })
         .collect::<Result<_>>()?;
@@ -493,6 +579,26 @@ pub fn run_with_progress(
 /// Evaluate each tyre (same tyre on both axles) on the base mission at its own value of the
 /// swept tyre property. Errors when `param` is not a tyre property.
 pub fn markers(base: &Scenario, param: &SweepParam, tyres: &[TyreSpec]) -> Result<Vec<Marker>> {
+    markers_inner(base, param, tyres, None)
+}
+
+/// [`markers`] with each tyre at the positions `at` only, the others keeping the base
+/// fitment's tyres (as [`run_with_progress_at`] sweeps them).
+pub fn markers_at(
+    base: &Scenario,
+    param: &SweepParam,
+    tyres: &[TyreSpec],
+    at: &[Position],
+) -> Result<Vec<Marker>> {
+    markers_inner(base, param, tyres, Some(at))
+}
+
+fn markers_inner(
+    base: &Scenario,
+    param: &SweepParam,
+    tyres: &[TyreSpec],
+    at: Option<&[Position]>,
+) -> Result<Vec<Marker>> {
     if !param.is_tyre_property() {
         return Err(Error::invalid(
             param.key(),
@@ -505,7 +611,19 @@ pub fn markers(base: &Scenario, param: &SweepParam, tyres: &[TyreSpec]) -> Resul
         .collect::<Result<_>>()?;
     let inputs = base.load()?;
     let c = compile(&inputs.truck, &inputs.mission)?;
-    let fits: Vec<FitmentSpec> = tyres.iter().cloned().map(FitmentSpec::same).collect();
+    let fits: Vec<FitmentSpec> = match at {
+        None => tyres.iter().cloned().map(FitmentSpec::same).collect(),
+        Some(at) => tyres
+            .iter()
+            .map(|t| {
+                let mut s = base.clone();
+                for p in tyre_targets(&mut s, Some(at)) {
+                    *position_tyre(&mut s.fitment, p) = t.clone();
+                }
+                s.fitment
+            })
+            .collect(),
+    };
     let reports = crate::study::batch::evaluate_specs(&c, &inputs.rrc, &fits)
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
