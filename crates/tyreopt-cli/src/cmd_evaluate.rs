@@ -127,7 +127,7 @@ fn hms(s: f64) -> String {
 
 /// The report as readable text with units, one topic per paragraph, wrapped to `width`.
 pub fn summary(r: &tyreopt::Report, width: usize) -> String {
-    use crate::term::{fixed, grouped, km_per_mm, sig};
+    use crate::term::{fixed, grouped, sig};
     let s = &r.subject;
     let e = &r.energy_kwh;
     let cur = &r.cost.currency;
@@ -198,49 +198,13 @@ pub fn summary(r: &tyreopt::Report, width: usize) -> String {
         (
             "RRC",
             format!(
-                "front {} kg/t, rear {} kg/t (distance-weighted means, {} model); {} % of speed points outside the surrogate's validity region",
-                fixed(r.rrc.front_mean * 1000.0, 2),
-                fixed(r.rrc.rear_mean * 1000.0, 2),
+                "{} model; {} % of speed points outside the surrogate's validity region; per position below",
                 r.rrc.model,
                 fixed(r.rrc.outside_validity_fraction * 100.0, 1)
             ),
         ),
     ];
     let trailer = r.axles.iter().find(|a| a.position == "trailer");
-    for (axle, mm, life, temp) in [
-        (
-            "Wear front",
-            r.wear.front_mm_per_100km,
-            r.wear.front_life_km,
-            r.wear.front_surface_temp_c,
-        ),
-        (
-            "Wear rear",
-            r.wear.rear_mm_per_100km,
-            r.wear.rear_life_km,
-            r.wear.rear_surface_temp_c,
-        ),
-    ]
-    .into_iter()
-    .chain(trailer.map(|a| {
-        (
-            "Wear trailer",
-            a.wear_mm_per_100km,
-            a.life_km,
-            a.surface_temp_c,
-        )
-    })) {
-        items.push((
-            axle,
-            format!(
-                "{} mm/100 km = {} km per mm of tread; life to the minimum depth {} km; mean surface temperature {} °C",
-                sig(mm, 3, 1.0),
-                grouped(km_per_mm(mm)),
-                grouped(life),
-                fixed(temp, 1)
-            ),
-        ));
-    }
     items.push((
         "Cost",
         format!(
@@ -326,6 +290,48 @@ pub fn summary(r: &tyreopt::Report, width: usize) -> String {
     let mut out = String::new();
     for (k, v) in items {
         out.push_str(&crate::term::hang(k, &v, label_w, width));
+        if k == "RRC" {
+            out.push_str(&positions_table(r, width));
+        }
     }
     out
+}
+
+/// One row per axle position: its tyre, load, RRC, wear, life, temperature and tyre cost.
+fn positions_table(r: &tyreopt::Report, width: usize) -> String {
+    use crate::term::{fixed, grouped, km_per_mm, sig};
+    let cur = &r.cost.currency;
+    let h = |n: &str, u: &str| (n.to_string(), u.to_string());
+    let mut g = crate::term::Grid::new(
+        vec![
+            h("position", ""),
+            h("tyre", ""),
+            h("tyres", ""),
+            h("load", "kg per tyre"),
+            h("RRC", "kg/t"),
+            h("wear", "mm/100 km"),
+            h("wear", "km per mm"),
+            h("life", "km"),
+            h("surface", "°C"),
+            h("tyre cost", &format!("{cur}/100 km")),
+        ],
+        2,
+    );
+    for a in &r.axles {
+        g.row(vec![
+            a.position.clone(),
+            a.tyre.clone(),
+            a.tyres.to_string(),
+            grouped(a.load_per_tyre_kg),
+            fixed(a.rrc_mean * 1000.0, 2),
+            sig(a.wear_mm_per_100km, 3, 1.0),
+            grouped(km_per_mm(a.wear_mm_per_100km)),
+            grouped(a.life_km),
+            fixed(a.surface_temp_c, 1),
+            fixed(a.tyre_cost_per_100km, 2),
+        ]);
+    }
+    let mut t = g.render(width);
+    t.push('\n');
+    t
 }

@@ -31,7 +31,7 @@ pub struct FleetArgs {
 }
 
 pub fn run(a: &FleetArgs) -> Result<()> {
-    let tyres = match &a.catalogue {
+    let mut tyres = match &a.catalogue {
         Some(p) => {
             let text = tyreopt::formats::load::read_text(p)?;
             select::read_catalogue(&text, &p.display().to_string())?
@@ -50,10 +50,23 @@ pub fn run(a: &FleetArgs) -> Result<()> {
         .collect::<tyreopt::Result<Vec<_>>>()?;
     let weights = (!a.weights.is_empty()).then_some(a.weights.as_slice());
     let truck = inp.truck()?;
+    // --steer-tyre/--drive-tyre/--trailer-tyre pin their positions; the catalogue's tyres go
+    // at the others (per position: each position chosen on its own)
+    let pt = &inp.per_position;
+    if !a.per_position && truck.semitrailer.is_none() {
+        pt.varied(None, "the catalogue's tyres")?;
+    }
+    let mut pinned = select::NO_PINS;
+    for p in pt.positions() {
+        if let Some(t) = pt.at(p) {
+            tyres.push(t.clone());
+            pinned[p as usize] = Some(tyres.len() - 1);
+        }
+    }
     let r = if a.per_position || truck.semitrailer.is_some() {
-        fleet::run_per_position(&truck, &missions, weights, &tyres, &inp.rrc()?)?
+        fleet::run_per_position_pinned(&truck, &missions, weights, &tyres, &inp.rrc()?, &pinned)?
     } else {
-        fleet::run(&truck, &missions, weights, &tyres, &inp.rrc()?)?
+        fleet::run_pinned(&truck, &missions, weights, &tyres, &inp.rrc()?, &pinned)?
     };
     match a.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&r)?),

@@ -44,6 +44,11 @@ pub struct OptimizeArgs {
     /// Also write a self-contained HTML report, DIR/report.html.
     #[arg(long, value_name = "DIR")]
     pub html: Option<PathBuf>,
+    /// Design the tyre of one position (steer, drive or trailer), the others keeping
+    /// --steer-tyre/--drive-tyre/--trailer-tyre, else the base tyre (default: every position
+    /// without a tyre flag of its own, as `evaluate --tyre` would place it).
+    #[arg(long)]
+    pub position: Option<crate::output::Position>,
     /// Mission, truck and model flags (`--tyre FILE`: its first tyre is the base design:
     /// rim, minimum depth, inertia, label RRC).
     #[command(flatten)]
@@ -67,6 +72,8 @@ struct OptJson<'a> {
     report: &'a tyreopt::Report,
     /// The design rounded to an ETRTO size, a 25 kPa pressure step and a 0.5 mm tread step.
     buildable: Option<&'a optimize::Buildable>,
+    /// The positions the design runs at (the others keep their tyres).
+    positions: Vec<String>,
 }
 
 pub fn run(a: &OptimizeArgs) -> Result<()> {
@@ -83,6 +90,18 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
         .missions
         .first()
         .ok_or_else(|| usage("no mission given"))?;
+    let pt = &inp.per_position;
+    let at = pt.varied(a.position, "the optimised design")?;
+    // everywhere (the thesis's one tyre), or at `at` with the other positions fixed
+    let place = if at == pt.positions() {
+        None
+    } else {
+        Some(optimize::Placement {
+            fixed: inp.fitment(&pt.fixed(&base))?,
+            at: at.clone(),
+        })
+    };
+    let base_spec = base.clone();
     let base = inp.tyre(&base).map_err(|e| e.prefixed("tyre"))?;
     let c = inp.compile(m)?;
     let mut st = OptimizeSettings::for_base(&base)?;
@@ -91,11 +110,37 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     st.max_evals_per_start = a.max_evals;
     let cur = c.mission().economics.currency.clone();
     if a.pareto {
-        return pareto(a, &c, &base, &st, &cur);
+        return pareto(a, &c, &base, &st, &cur, place.as_ref());
     }
-    let o = optimize::optimize(&c, &base, &st)?;
-    // The best feasible tyre of the shipped catalogue on the same compiled mission.
-    let best_j = optimize::best_catalogue(&c, &inp.rrc()?, &select::default_catalogue()?)?;
+    let o = optimize::optimize_at(&c, &base, &st, place.as_ref())?;
+    // The best feasible tyre of the shipped catalogue on the same compiled mission, at the
+    // same positions.
+    let catalogue = select::default_catalogue()?;
+    let best_j = match &place {
+        None => optimize::best_catalogue(&c, &inp.rrc()?, &catalogue)?,
+        Some(_) => {
+            let specs: Vec<tyreopt::FitmentSpec> = catalogue
+                .iter()
+                .map(|t| pt.place(&base_spec, t, &at))
+                .collect();
+            let reports = tyreopt::study::batch::evaluate_specs(&c, &inp.rrc()?, &specs);
+            let mut best: Option<optimize::CatalogueBest> = None;
+            for (f, r) in specs.iter().zip(reports) {
+                let Ok(r) = r else { continue };
+                let better = best.as_ref().is_none_or(|b| {
+                    (r.feasible, -r.cost.total_per_100km) > (b.feasible, -b.total_per_100km)
+                });
+                if better {
+                    best = Some(optimize::CatalogueBest {
+                        name: f.name(),
+                        total_per_100km: r.cost.total_per_100km,
+                        feasible: r.feasible,
+                    });
+                }
+            }
+            best
+        }
+    };
     let saving = best_j
         .as_ref()
         .map(|b| b.total_per_100km - o.total_per_100km);
@@ -142,11 +187,20 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
                 saving_per_100km: saving,
                 report: &o.report,
                 buildable: o.buildable.as_ref(),
+                positions: at.iter().map(|p| p.to_string()).collect(),
             };
             println!("{}", serde_json::to_string_pretty(&j)?);
         }
         OptFormat::Table => {
             print!("{}", optimum_table(&o, &cur));
+            if place.is_some() {
+                let names: Vec<String> = at.iter().map(|p| p.to_string()).collect();
+                println!(
+                    "the design runs at {}; the other positions keep {}",
+                    names.join(" and "),
+                    o.report.subject.tyre
+                );
+            }
             if o.active_constraints.is_empty() && !o.active_bounds.is_empty() {
                 println!(
                     "no real constraint binds: the design stops at the RRC model's box ({}), not at a limit of the tyre or truck",
@@ -287,8 +341,9 @@ fn pareto(
     base: &tyreopt::Tyre,
     st: &OptimizeSettings,
     cur: &str,
+    place: Option<&optimize::Placement>,
 ) -> Result<()> {
-    let front = optimize::pareto(c, base, st, a.points)?;
+    let front = optimize::pareto_at(c, base, st, a.points, place)?;
     let rows: Vec<ParetoRow> = front
         .iter()
         .map(|p| ParetoRow {

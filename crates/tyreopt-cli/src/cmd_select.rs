@@ -49,7 +49,14 @@ pub struct SelectArgs {
 
 /// The compiled mission and the catalogue the flags select. The speed trace is compiled with the
 /// thesis's Tyre 1 as the reference tyre, so every candidate drives the same trace.
-pub fn inputs(a: &SelectArgs) -> Result<(Compiled, Vec<TyreSpec>, tyreopt::tyre::RrcSetup)> {
+pub fn inputs(
+    a: &SelectArgs,
+) -> Result<(
+    Compiled,
+    Vec<TyreSpec>,
+    tyreopt::tyre::RrcSetup,
+    output::PositionTyres,
+)> {
     if a.catalogue.is_some() && a.scenario.tyre.is_some() {
         return Err(usage(
             "give either --catalogue (CSV) or --tyre (TOML), not both",
@@ -76,7 +83,7 @@ pub fn inputs(a: &SelectArgs) -> Result<(Compiled, Vec<TyreSpec>, tyreopt::tyre:
     };
     output::check_currencies(&tyres, &src, std::slice::from_ref(m), &a.scenario.mission)?;
     let c = inp.compile(m)?;
-    Ok((c, tyres, inp.rrc()?))
+    Ok((c, tyres, inp.rrc()?, inp.per_position))
 }
 
 /// One output row (JSON/CSV): the ranking, costs and the three constraint margins.
@@ -147,14 +154,30 @@ fn row(r: &Ranked, tyres: &[TyreSpec]) -> Row {
 
 pub fn run(a: &SelectArgs) -> Result<()> {
     crate::sections::check_annual_km(a.annual_km)?;
-    let (c, mut tyres, rrc) = inputs(a)?;
+    let (c, mut tyres, rrc, pt) = inputs(a)?;
+    let n = tyres.len();
+    let pinned = pin(&pt, &mut tyres, !a.fitment);
+    if a.pairs && (pinned[0].is_some() || pinned[1].is_some()) {
+        return Err(usage(
+            "--pairs ranks steer × drive pairs: it takes --trailer-tyre but not --steer-tyre or              --drive-tyre (rank one position with --position instead)",
+        ));
+    }
     let ranked = match (a.position, a.fitment) {
         (Some(p), _) => {
-            let base = base_fitment(a, &c, &rrc, &mut tyres)?;
-            select::rank_position(&c, &rrc, &tyres, base, p)?
+            let base = base_fitment(&c, &rrc, &tyres, &pinned, &pt, p)?;
+            // the catalogue's tyres at the position (not the flags' tyres appended to it)
+            let mut r = select::rank_position(&c, &rrc, &tyres, base, p)?;
+            r.retain(|x| select::index_at(x, p) < n);
+            for (i, x) in r.iter_mut().enumerate() {
+                x.rank = i + 1;
+            }
+            r
         }
-        (None, true) => select::rank_fitment(&c, &rrc, &tyres, a.keep)?,
-        (None, false) => select::rank(&c, &rrc, &tyres, a.pairs)?,
+        (None, true) => select::rank_fitment_pinned(&c, &rrc, &tyres, a.keep, &pinned)?,
+        (None, false) => {
+            pt.varied(None, "the ranked tyres")?;
+            select::rank_pinned(&c, &rrc, &tyres, a.pairs, &pinned)?
+        }
     };
     let shown = &ranked[..a.top.unwrap_or(ranked.len()).min(ranked.len())];
     match a.format {
@@ -194,30 +217,47 @@ pub fn run(a: &SelectArgs) -> Result<()> {
     Ok(())
 }
 
-/// The fitment `--position` keeps at the other positions: the per-position tyres given (added
-/// to the list), else the best same-tyre fitment of the catalogue.
-fn base_fitment(
-    a: &SelectArgs,
-    c: &Compiled,
-    rrc: &tyreopt::tyre::RrcSetup,
-    tyres: &mut Vec<TyreSpec>,
-) -> Result<select::FitmentIndex> {
-    let best = select::rank(c, rrc, tyres, false)?[0].front_index;
-    let mut base = [best; 3];
-    for (k, flag) in [
-        &a.scenario.steer_tyre,
-        &a.scenario.rear_tyre,
-        &a.scenario.trailer_tyre,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        if let Some(p) = flag {
-            tyres.push(tyreopt::scenario::read_tyres(p)?.remove(0));
-            base[k] = tyres.len() - 1;
+/// The per-position flags' tyres appended to the catalogue, as pinned indices: the ranked
+/// tyres go where `evaluate --tyre` would put them ([`output::PositionTyres::free`]); the trailer
+/// follows a pinned drive tyre unless it has its own (`tie`; not for `--fitment`, which chooses
+/// the trailer's tyre itself).
+fn pin(pt: &output::PositionTyres, tyres: &mut Vec<TyreSpec>, tie: bool) -> select::Pinned {
+    let mut pinned = select::NO_PINS;
+    for p in pt.positions() {
+        if let Some(t) = pt.at(p) {
+            tyres.push(t.clone());
+            pinned[p as usize] = Some(tyres.len() - 1);
         }
     }
-    Ok(base)
+    if tie && pt.has_trailer && pinned[2].is_none() {
+        pinned[2] = pinned[1];
+    }
+    pinned
+}
+
+/// The fitment `--position` keeps at the other positions: the per-position tyres given, else
+/// the best fitment of the catalogue with the ranked tyre where `evaluate --tyre` puts it.
+fn base_fitment(
+    c: &Compiled,
+    rrc: &tyreopt::tyre::RrcSetup,
+    tyres: &[TyreSpec],
+    pinned: &select::Pinned,
+    pt: &output::PositionTyres,
+    p: select::Position,
+) -> Result<select::FitmentIndex> {
+    // the one check of --position against the vehicle and the flags
+    pt.varied(Some(p), "the ranked tyres")?;
+    let mut free = *pinned;
+    free[p as usize] = None;
+    if p == select::Position::Drive && pt.at(select::Position::Trailer).is_none() {
+        free[2] = None;
+    }
+    let best = &select::rank_pinned(c, rrc, tyres, false, &free)?[0];
+    Ok([
+        select::index_at(best, select::Position::Steer),
+        select::index_at(best, select::Position::Drive),
+        select::index_at(best, select::Position::Trailer),
+    ])
 }
 
 fn table(c: &Compiled, rs: &[Ranked], tyres: &[TyreSpec]) -> String {
@@ -226,35 +266,41 @@ fn table(c: &Compiled, rs: &[Ranked], tyres: &[TyreSpec]) -> String {
         x.map(|v| crate::term::fixed(v, d))
             .unwrap_or_else(|| "—".into())
     };
-    let h = |n: &str, u: &str| (n.to_string(), u.to_string());
-    let mut g = crate::term::Grid::new(
-        vec![
-            h("rank", ""),
-            h("tyre (steer + drive + trailer)", ""),
-            h("total", &format!("{cur}/100km")),
-            h("fuel", "L/100km"),
-            h("front wear", "mm/100km"),
-            h("front life", "km per mm"),
-            h("price", cur),
-            h("start margin", "% grade"),
-            h("handling margin", "deg/g"),
-            h("ride margin", "m/s²"),
-            h("feasible", ""),
-        ],
-        2,
-    );
+    let h = |n: &str, u: &str| (String::new(), n.to_string(), u.to_string());
+    let positions: Vec<String> = select::positions(c).iter().map(|p| p.to_string()).collect();
+    let mut header = vec![
+        h("rank", ""),
+        h("fitment", ""),
+        h("total", &format!("{cur}/100km")),
+        h("fuel", "L/100km"),
+    ];
+    header.extend(crate::term::position_header(&positions, cur));
+    header.extend([
+        h("start margin", "% grade"),
+        h("handling margin", "deg/g"),
+        h("ride margin", "m/s²"),
+        h("feasible", ""),
+    ]);
+    let mut g = crate::term::Grid::new_grouped(header, 2);
     for r in rs {
         let x = row(r, tyres);
-        g.row(vec![
+        let mut cells = vec![
             x.rank.to_string(),
             x.name.clone(),
             f(x.total_per_100km, 2),
             f(x.fuel_l_per_100km, 2),
-            f(x.front_wear_mm_per_100km, 4),
-            x.front_wear_mm_per_100km
-                .map(|w| crate::term::grouped(crate::term::km_per_mm(w)))
-                .unwrap_or_else(|| "—".into()),
-            f(x.tyre_price, 0),
+        ];
+        match &r.report {
+            Some(rep) => cells.extend(crate::term::position_cells(rep, &positions)),
+            None => {
+                let names: Vec<Option<String>> = select::positions(c)
+                    .into_iter()
+                    .map(|p| Some(tyres[select::index_at(r, p)].name.clone()))
+                    .collect();
+                cells.extend(crate::term::position_names(&names))
+            }
+        }
+        cells.extend([
             f(x.startability_margin_pct, 1),
             f(x.handling_margin_deg_per_g, 2),
             f(x.ride_margin_m_s2, 3),
@@ -265,6 +311,7 @@ fn table(c: &Compiled, rs: &[Ranked], tyres: &[TyreSpec]) -> String {
             }
             .to_string(),
         ]);
+        g.row(cells);
     }
     let t = g.render(crate::term::width());
     let mut out = format!(

@@ -30,6 +30,10 @@ pub struct SweepArgs {
     /// without it the CSV goes to stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// A tyre parameter at one position only (steer, drive or trailer), the others keeping
+    /// their tyres (default: every position).
+    #[arg(long)]
+    pub position: Option<output::Position>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
 }
@@ -42,9 +46,24 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         .first()
         .cloned()
         .ok_or_else(|| usage("no tyre given"))?;
+    // the positions a tyre parameter acts on
+    let at = match a.position {
+        Some(p) if !param.is_tyre_property() => {
+            return Err(usage(format!(
+                "--position {p}: only a tyre parameter (pressure, diameter, width, groove, \
+                 tyre.*) acts at a position; --param {} is not one",
+                a.param
+            )));
+        }
+        Some(p) => {
+            inp.per_position.check_position(p)?;
+            vec![p]
+        }
+        None => inp.per_position.positions(),
+    };
     let base = Scenario {
         truck: inp.truck,
-        fitment: tyreopt::FitmentSpec::same(base_tyre),
+        fitment: inp.per_position.fitment(&base_tyre),
         mission: inp
             .missions
             .into_iter()
@@ -72,7 +91,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let values = sweep::linspace(from, to, a.steps)?;
     // Bad paths fail here, before anything is printed.
     for v in [values[0], values[values.len() - 1]] {
-        param.apply(&mut base.clone(), v)?;
+        param.apply_at(&mut base.clone(), v, &at)?;
     }
     eprintln!(
         "sweep: {} ({}) in {}, {} values from {} to {}; base: {} on {} ({} kg, {} load)",
@@ -104,7 +123,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             b.inc(1);
         }
     };
-    let points = sweep::run_with_progress(&base, &param, &values, &tick)?;
+    let points = sweep::run_with_progress_at(&base, &param, &values, &at, &tick)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -115,7 +134,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             let set = output::OutputSet::begin(target)?;
             let dir = set.dir();
             let markers = if param.is_tyre_property() {
-                sweep::markers(&base, &param, &tyres)?
+                sweep::markers_at(&base, &param, &tyres, &at)?
             } else {
                 Vec::new()
             };

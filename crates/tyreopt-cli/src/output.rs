@@ -315,16 +315,26 @@ impl PositionTyres {
         f
     }
 
+    /// `--position P` must be a position of the vehicle (the trailer needs a semitrailer).
+    pub fn check_position(&self, p: Position) -> Result<()> {
+        if p == Position::Trailer && !self.has_trailer {
+            return Err(usage(
+                "--position trailer: this vehicle has no semitrailer; allowed: steer, drive \
+                 (a semitrailer: --vehicle tractor-semitrailer-40t)",
+            ));
+        }
+        Ok(())
+    }
+
     /// The positions a study's tyre takes: `at`, or (None) every position without a flag of
     /// its own. A usage error names the flags when that leaves nothing, when `at` is a
     /// position that also has its own flag, or when `at` is the trailer of a rigid. `what`
     /// names the study's tyre in messages ("the compared tyres").
     pub fn varied(&self, at: Option<Position>, what: &str) -> Result<Vec<Position>> {
+        if let Some(p) = at {
+            self.check_position(p)?;
+        }
         match at {
-            Some(Position::Trailer) if !self.has_trailer => Err(usage(
-                "--position trailer: this vehicle has no semitrailer; allowed: steer, drive \
-                 (a semitrailer: --vehicle tractor-semitrailer-40t)",
-            )),
             Some(p) if self.at(p).is_some() => Err(usage(format!(
                 "--position {p}: {flag} already fixes the {p} tyre; drop {flag} to put {what} \
                  there, or choose another position",

@@ -196,8 +196,8 @@ fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
 fn compare_table_lists_three_tyres_on_both_roads() {
     let s = ok(&["compare"]);
     for t in ["Tyre 1", "Tyre 2", "Tyre 3"] {
-        // Once per road.
-        assert_eq!(s.matches(t).count(), 2, "{t} in\n{s}");
+        // Per road: the row's name, and the tyre under the steer and drive positions.
+        assert_eq!(s.matches(t).count(), 6, "{t} in\n{s}");
     }
     for r in ["LongHaul", "RegionalDelivery"] {
         assert!(s.contains(r), "{r} in\n{s}");

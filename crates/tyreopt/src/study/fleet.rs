@@ -135,11 +135,7 @@ pub fn run_pinned(
     .into_iter()
     .find(|&p| pinned[p as usize].is_none())
     .unwrap_or(select::Position::Steer);
-    let row = |mi: usize, ti: usize| {
-        ranked[mi]
-            .iter()
-            .find(|r| select::index_at(r, free) == ti)
-    };
+    let row = |mi: usize, ti: usize| ranked[mi].iter().find(|r| select::index_at(r, free) == ti);
     // per tyre (catalogue index) and mission: total cost when feasible
     let cost = |mi: usize, ti: usize| -> Option<f64> {
         row(mi, ti)

@@ -29,9 +29,9 @@
 use crate::error::{Error, Result};
 use crate::model::Compiled;
 use crate::report::Report;
+use crate::study::select::Position;
 use crate::surrogate::design::scrambled_halton;
 use crate::tyre::rrc_surrogate::{VALIDITY_LOWER, VALIDITY_UPPER};
-use crate::study::select::Position;
 use crate::tyre::{Fitment, Tyre, TyreSpec};
 use crate::units::psi_to_kpa;
 use rayon::prelude::*;
@@ -915,8 +915,16 @@ pub fn buildable_at(
         }
     };
     let mut best: Option<(f64, &crate::tyre::rating::SizeRating, crate::tyre::TyreSize)> = None;
+    // without an envelope (the semitrailer's) the RRC model's box bounds the size
+    let boxed = slots.iter().any(|s| s.envelope.is_none());
     'sizes: for r in &SIZE_TABLE {
         let z = crate::tyre::parse_tyre_size(r.size)?;
+        if boxed
+            && !((VALIDITY_LOWER[3]..=VALIDITY_UPPER[3]).contains(&z.diameter_mm)
+                && (VALIDITY_LOWER[4]..=VALIDITY_UPPER[4]).contains(&z.width_mm))
+        {
+            continue;
+        }
         for s in &slots {
             if let Some(env) = s.envelope
                 && !fits(env, z.diameter_mm, z.width_mm, z.rim_in, s.twin)
