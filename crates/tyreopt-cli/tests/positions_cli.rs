@@ -374,7 +374,7 @@ fn fleet_keeps_a_given_tyre() {
         "json",
     ]);
     let f = v["fleet_tyre"].as_str().unwrap();
-    assert!(f.starts_with(&"Tyre 2 + "), "{f}");
+    assert!(f.starts_with("Tyre 2 + "), "{f}");
     // the fleet fitment on its one mission is evaluate's
     let drive = f.rsplit(" + ").next().unwrap();
     let e = evaluate(&["--tyre", drive, "--steer-tyre", "Tyre 2"]);
