@@ -21,17 +21,20 @@ pub struct ScenarioArgs {
     /// --payload-kg it runs fully loaded, as the default missions do the default truck.
     #[arg(long)]
     pub vehicle: Option<String>,
-    /// Tyre TOML file: one tyre or a list of tyres (default: the thesis's three tyres).
+    /// Tyre TOML file (one tyre or a list) or the name of a catalogue or default tyre
+    /// (default: the thesis's three tyres).
     #[arg(long)]
     pub tyre: Option<PathBuf>,
-    /// Tyre TOML file for the drive axle only (the first tyre of --tyre stays elsewhere): a
-    /// mixed fitment with per-axle wear, life and cost. `--rear-tyre` is an alias.
+    /// The drive axle's tyre: a TOML file (its first tyre) or a catalogue name; the --tyre
+    /// tyre stays elsewhere: a mixed fitment with per-axle wear, life and cost. `--rear-tyre`
+    /// is an alias.
     #[arg(long = "drive-tyre", alias = "rear-tyre")]
     pub rear_tyre: Option<PathBuf>,
-    /// Tyre TOML file for the steer axle only (default: the first tyre of --tyre).
+    /// The steer axle's tyre: a TOML file or a catalogue name (default: the --tyre tyre).
     #[arg(long)]
     pub steer_tyre: Option<PathBuf>,
-    /// Tyre TOML file for the semitrailer's axles (default: the drive tyre).
+    /// The semitrailer's tyre (a vehicle with a semitrailer only): a TOML file or a catalogue
+    /// name (default: the drive tyre).
     #[arg(long)]
     pub trailer_tyre: Option<PathBuf>,
     /// Mission TOML file (default: LongHaul).

@@ -62,7 +62,6 @@ const OPTION_HELP: &[(&str, &str, &str)] = &[
         "tyre",
         "Tyre TOML file: one tyre or a list, all compared (default: the thesis's three tyres)",
     ),
-    ("compare", "rear_tyre", ""),
     (
         "report",
         "mission",
@@ -74,7 +73,6 @@ const OPTION_HELP: &[(&str, &str, &str)] = &[
         "tyre",
         "Tyre TOML file: one tyre or a list, all compared (default: the thesis's three tyres)",
     ),
-    ("report", "rear_tyre", ""),
     (
         "evaluate",
         "mission",
@@ -83,8 +81,8 @@ const OPTION_HELP: &[(&str, &str, &str)] = &[
     (
         "evaluate",
         "tyre",
-        "Tyre TOML file; its first tyre is evaluated, on both axles unless --rear-tyre is given \
-         (default: the thesis's Tyre 1)",
+        "Tyre TOML file or catalogue name; its first tyre is evaluated at every position \
+         without --steer-tyre/--drive-tyre/--trailer-tyre (default: the thesis's Tyre 1)",
     ),
     (
         "sweep",
@@ -92,33 +90,28 @@ const OPTION_HELP: &[(&str, &str, &str)] = &[
         "Tyre TOML file; the first tyre is the base, and for tyre parameters every tyre is also \
          marked at its own value (default: the thesis's three tyres)",
     ),
-    ("sweep", "rear_tyre", ""),
     (
         "select",
         "tyre",
         "Tyre TOML list to rank instead of a catalogue",
     ),
-    ("select", "rear_tyre", ""),
     (
         "optimize",
         "tyre",
         "Tyre TOML file; its first tyre is the base design: rim, minimum depth, inertia, label \
          RRC (default: the thesis's Tyre 1)",
     ),
-    ("optimize", "rear_tyre", ""),
     (
         "fleet",
         "mission",
         "Mission TOML file; repeat for several (default: LongHaul, RegionalDelivery and \
          UrbanDelivery, each empty, half and fully loaded)",
     ),
-    ("fleet", "rear_tyre", ""),
     (
         "bench",
         "tyre",
         "Tyre TOML file; its first tyre is timed (default: the thesis's Tyre 1)",
     ),
-    ("bench", "rear_tyre", ""),
 ];
 
 /// The command line with each command's own option wording.

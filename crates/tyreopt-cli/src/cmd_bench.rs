@@ -14,7 +14,6 @@ use crate::args::ScenarioArgs;
 use anyhow::Result;
 use clap::Args;
 use std::time::Instant;
-use tyreopt::FitmentSpec;
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
@@ -48,7 +47,7 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     }
     let inp = crate::output::inputs(&a.scenario, false)?;
     let spec = &inp.missions[0];
-    let fit = inp.fitment(&FitmentSpec::same(inp.tyres[0].clone()))?;
+    let fit = inp.fitment(&inp.per_position.fitment(&inp.tyres[0]))?;
     let t0 = Instant::now();
     let truck = inp.truck()?;
     let mission = inp.mission(spec)?;

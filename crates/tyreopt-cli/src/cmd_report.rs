@@ -9,7 +9,7 @@ use crate::sections::{check_annual_km, comparison_sections, sweep_sections, trac
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
-use tyreopt::{FitmentSpec, Report, Scenario};
+use tyreopt::{Report, Scenario};
 
 #[derive(Args, Debug)]
 pub struct ReportArgs {
@@ -54,20 +54,21 @@ pub fn run(a: &ReportArgs) -> Result<()> {
     let tyre = inp
         .tyres
         .iter()
-        .find(|t| t.name == best_name)
+        .find(|t| inp.per_position.fitment(t).name() == best_name)
         .or(inp.tyres.first())
         .cloned()
         .ok_or_else(|| usage("no tyre given"))?;
     let mut page = Page::new(&format!("tyreopt report — {}", m.name));
     comparison_sections(&mut page, &rs, a.annual_km);
     let c = inp.compile(m)?;
-    let fit = inp.fitment(&FitmentSpec::same(tyre.clone()))?;
+    let spec = inp.per_position.fitment(&tyre);
+    let fit = inp.fitment(&spec)?;
     let r = trace_sections(&mut page, &c, &fit)?;
     page.h2("Energy breakdown");
     html::energy_figure(&mut page, &r);
     let base = Scenario {
         truck: inp.truck.clone(),
-        fitment: FitmentSpec::same(tyre),
+        fitment: spec,
         mission: m.clone(),
         options: inp.options.clone(),
     };

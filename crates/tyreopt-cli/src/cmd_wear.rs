@@ -4,7 +4,6 @@ use crate::args::ScenarioArgs;
 use crate::output;
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use tyreopt::FitmentSpec;
 use tyreopt::model::Axle;
 
 #[derive(Subcommand, Debug)]
@@ -59,7 +58,7 @@ pub fn run(cmd: &WearCmd) -> Result<()> {
             };
             let tyre = inp.tyres[0].clone();
             let c = inp.compile(&inp.missions[0])?;
-            let fit = inp.fitment(&FitmentSpec::same(tyre.clone()))?;
+            let fit = inp.fitment(&inp.per_position.fitment(&tyre))?;
             let (_, cal) = c.calibrate_wear(&fit, axle, a.target_life_km)?;
             if a.json {
                 #[derive(serde::Serialize)]
