@@ -17,7 +17,7 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Cmd {
-    /// Compare tyres on roads (thesis Tables 4 and 5): the default tyres on both default roads.
+    /// Compare tyres on roads (thesis Tables 4, 5): the default tyres on both default roads.
     Compare(crate::cmd_compare::CompareArgs),
     /// Evaluate one scenario (default: the first default tyre on LongHaul, full liquid load).
     Evaluate(crate::cmd_evaluate::EvaluateArgs),
@@ -33,9 +33,9 @@ pub enum Cmd {
     Sweep(crate::cmd_sweep::SweepArgs),
     /// Rank a tyre catalogue for a mission (feasible first, then by total cost).
     Select(crate::cmd_select::SelectArgs),
-    /// Optimise a continuous tyre design under the constraints, or a cost–ride Pareto front.
+    /// Optimise a tyre design under the constraints, or a cost–ride Pareto front.
     Optimize(crate::cmd_optimize::OptimizeArgs),
-    /// A catalogue on many missions: the best tyre per mission and one tyre for the whole fleet.
+    /// A catalogue on many missions: the best tyre per mission and one for the fleet.
     Fleet(crate::cmd_fleet::FleetArgs),
     /// Write commented input templates (truck, tyre, mission, road, catalogue) into a folder.
     Init(crate::cmd_init::InitArgs),

@@ -206,7 +206,7 @@ fn compare_table_lists_three_tyres_on_both_roads() {
 
 /// The nine energy sinks that add up to the engine's positive work (`tyre_slip` is an
 /// informational part of `driveline_loss`, so it is left out).
-const SINKS: [&str; 9] = [
+const SINKS: [&str; 11] = [
     "roll_steer",
     "roll_drive",
     "roll_trailer",
@@ -214,7 +214,9 @@ const SINKS: [&str; 9] = [
     "grade",
     "inertia",
     "brake",
+    "engine_drag",
     "driveline_loss",
+    "retarder",
     "aux",
 ];
 
@@ -234,7 +236,7 @@ fn compare_json_six_reports_with_energy_balance_and_cost_arithmetic() {
         ));
         let fuel = num(r, "fuel.l_per_100km");
         assert!((15.0..=40.0).contains(&fuel), "fuel {fuel}");
-        // Energy balance: positive engine work = the eight sinks (energies in kWh).
+        // Energy balance: positive engine work = the sinks (energies in kWh).
         let e = &r["energy_kwh"];
         let sum: f64 = SINKS.iter().map(|k| num(e, k)).sum();
         let engine = num(e, "engine_positive");
@@ -1044,4 +1046,37 @@ fn wear_calibrate_text_k_keeps_its_precision_for_long_lives() {
         .and_then(|x| x.trim_end_matches('`').parse().ok())
         .unwrap_or_else(|| panic!("no K in {s}"));
     assert!(close(k, num(&j, "k_nm_per_j"), 1e-3), "{k}");
+}
+
+/// `vecto-check` prints every term per vsum payload row; a wrong cycle is a usage error (exit 2).
+#[test]
+fn vecto_check_prints_terms_per_payload_and_refuses_a_bad_cycle() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/vecto");
+    let job = format!("{dir}/class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto");
+    let vsum = format!("{dir}/class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vsum");
+    let files = format!("{dir}/class5-parity.toml");
+    let v = ok_json(&[
+        "vecto-check",
+        &job,
+        &vsum,
+        "--vecto-files",
+        &files,
+        "--format",
+        "json",
+    ]);
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for r in rows {
+        let terms = r["terms"].as_array().unwrap();
+        let roll = terms.iter().find(|t| t["term"] == "e_roll_kwh").unwrap();
+        let rel = roll["rel"].as_f64().unwrap();
+        assert!(rel.abs() < 0.01, "{rel}");
+        assert!(r["loss_maps_missing"].as_array().unwrap().is_empty());
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyreopt"))
+        .args(["vecto-check", &job, &vsum, "--cycle", "Urban"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--cycle"));
 }

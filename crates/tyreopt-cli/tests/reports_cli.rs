@@ -285,9 +285,22 @@ fn compare_html_writes_the_comparison() {
 
 /// The subcommands, from the binary's own `help` listing is not independent; this is the list
 /// of `cmd_*.rs` modules the CLI dispatches to.
-const COMMANDS: [&str; 13] = [
-    "compare", "evaluate", "bench", "rrc", "wear", "sweep", "select", "optimize", "fleet",
-    "validate", "report", "init", "schema",
+const COMMANDS: [&str; 15] = [
+    "compare",
+    "evaluate",
+    "bench",
+    "rrc",
+    "wear",
+    "sweep",
+    "select",
+    "optimize",
+    "fleet",
+    "validate",
+    "report",
+    "init",
+    "schema",
+    "vehicles",
+    "vecto-check",
 ];
 
 #[test]
