@@ -941,7 +941,7 @@ fn vecto_amt_gear(
         }
     };
     if from_stop {
-        let st = s.settings().clone();
+        let st = *s.settings();
         let (v0, a0) = (st.start_speed_mps, st.start_acceleration_mps2);
         let t0 = (f_res + m_eff * a0) * r;
         s.start_gear(t_s, op(v0 / r, t0, a0 / r))

@@ -71,7 +71,7 @@ pub struct EngineSpec {
     pub idle_speed_rpm: f64,
     /// Rotating inertia of engine and clutch [kg·m²]. When given, the drive loop reflects it
     /// through the gear actually engaged, I·(i_gear·i_axle/r)² (VECTO's engine inertia; VECTO
-    /// declaration: 1.3 + 0.41 + 0.27·V[l]); when absent the truck's
+    /// declaration: 1.3 + 0.41 + 0.27·V \[L\]); when absent the truck's
     /// `driveline_rotating_mass_fraction` covers it (the thesis's constant share).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inertia_kg_m2: Option<f64>,
