@@ -12,8 +12,8 @@ use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 use tyreopt::formats::load::Loader;
 use tyreopt::study::optimize::{self as opt_study, CatalogueBest, Design, OptimizeSettings};
@@ -115,10 +115,56 @@ fn run_detached<T: Send, F: FnOnce() -> Res<T> + Send>(
     Ok(r?)
 }
 
-/// One evaluation report (the library's `Report`).
+/// A report's compact JSON text: a slice of a shared buffer (a whole chunk of reports that
+/// arrived together, or one unpickled report).
+#[derive(Clone)]
+struct Text {
+    buf: Arc<str>,
+    start: usize,
+    end: usize,
+}
+
+impl Text {
+    fn as_str(&self) -> &str {
+        &self.buf[self.start..self.end]
+    }
+}
+
+/// One evaluation report (the library's `Report`). Either computed here, or received as its
+/// compact JSON text (unpickled, or one of a chunk from a Dask worker) and decoded on first
+/// use: `to_json()` of a received report is its text as received, without decoding.
 #[pyclass(module = "tyreopt._native", name = "NativeReport", frozen)]
 struct NativeReport {
-    inner: Arc<Report>,
+    report: OnceLock<std::result::Result<Arc<Report>, String>>,
+    text: Option<Text>,
+}
+
+impl NativeReport {
+    /// The report, decoded from its text on first use (without the GIL).
+    fn get(&self, py: Python<'_>) -> PyResult<Arc<Report>> {
+        let r = match self.report.get() {
+            Some(r) => r,
+            None => py.detach(|| {
+                self.report.get_or_init(|| {
+                    let text = self.text.as_ref().map_or("", Text::as_str);
+                    serde_json::from_str::<Report>(text)
+                        .map(Arc::new)
+                        .map_err(|e| format!("report JSON: {e}"))
+                })
+            }),
+        };
+        r.clone().map_err(InputError::new_err)
+    }
+
+    fn compact_json(&self, py: Python<'_>) -> PyResult<std::borrow::Cow<'_, str>> {
+        if let Some(t) = &self.text {
+            return Ok(t.as_str().into());
+        }
+        let r = self.get(py)?;
+        py.detach(move || serde_json::to_string(&*r))
+            .map(Into::into)
+            .map_err(|e| ModelError::new_err(e.to_string()))
+    }
 }
 
 #[pymethods]
@@ -127,48 +173,130 @@ impl NativeReport {
     /// `pretty`.
     #[pyo3(signature = (pretty=false))]
     fn to_json(&self, py: Python<'_>, pretty: bool) -> PyResult<String> {
-        let r = self.inner.clone();
-        let s = py.detach(move || {
-            if pretty {
-                serde_json::to_string_pretty(&*r)
-            } else {
-                serde_json::to_string(&*r)
-            }
-        });
-        s.map_err(|e| ModelError::new_err(e.to_string()))
+        if !pretty {
+            return Ok(self.compact_json(py)?.into_owned());
+        }
+        let r = self.get(py)?;
+        py.detach(move || serde_json::to_string_pretty(&*r))
+            .map_err(|e| ModelError::new_err(e.to_string()))
     }
 
     /// Whether all three constraints are met.
     #[getter]
-    fn feasible(&self) -> bool {
-        self.inner.feasible
+    fn feasible(&self, py: Python<'_>) -> PyResult<bool> {
+        Ok(self.get(py)?.feasible)
     }
 
     /// Total cost [currency/100 km].
     #[getter]
-    fn total_per_100km(&self) -> f64 {
-        self.inner.cost.total_per_100km
+    fn total_per_100km(&self, py: Python<'_>) -> PyResult<f64> {
+        Ok(self.get(py)?.cost.total_per_100km)
     }
 
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
         match other.cast::<NativeReport>() {
-            Ok(o) => *self.inner == *o.get().inner,
-            Err(_) => false,
+            Ok(o) => Ok(*self.get(py)? == *o.get().get(py)?),
+            Err(_) => Ok(false),
         }
     }
 }
 
 fn native(r: Report) -> NativeReport {
-    NativeReport { inner: Arc::new(r) }
+    NativeReport {
+        report: OnceLock::from(Ok(Arc::new(r))),
+        text: None,
+    }
 }
 
-/// A report from its JSON text (unpickling).
+fn received(text: Text) -> NativeReport {
+    NativeReport {
+        report: OnceLock::new(),
+        text: Some(text),
+    }
+}
+
+/// A report from its compact JSON text (unpickling); decoded on first use, so a bad text
+/// raises then (`InputError`, "report JSON: ...").
 #[pyfunction]
-fn report_from_json(py: Python<'_>, text: String) -> PyResult<NativeReport> {
-    let r: Report = py
-        .detach(move || serde_json::from_str(&text))
-        .map_err(|e| InputError::new_err(format!("report JSON: {e}")))?;
-    Ok(native(r))
+fn report_from_json(text: String) -> NativeReport {
+    let end = text.len();
+    received(Text {
+        buf: Arc::from(text),
+        start: 0,
+        end,
+    })
+}
+
+/// The first line of a chunk of reports as `pack_reports` writes it.
+const PACK_HEADER: &str = "tyreopt-reports-v1";
+
+/// Many reports as one bytes object: a header line, then each report's compact JSON text on
+/// its own line (JSON text has no raw newline). The serialising runs without the GIL.
+#[pyfunction]
+fn pack_reports<'py>(
+    py: Python<'py>,
+    reports: Vec<Bound<'py, NativeReport>>,
+) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+    // Each report's text as received, else its decoded value to serialise.
+    let items = reports
+        .iter()
+        .map(|r| {
+            let r = r.get();
+            Ok(match &r.text {
+                Some(t) => Ok(t.clone()),
+                None => Err(r.get(py)?),
+            })
+        })
+        .collect::<PyResult<Vec<std::result::Result<Text, Arc<Report>>>>>()?;
+    let buf = py.detach(move || -> std::result::Result<Vec<u8>, serde_json::Error> {
+        let mut buf = Vec::with_capacity(PACK_HEADER.len() + 6000 * items.len());
+        buf.extend_from_slice(PACK_HEADER.as_bytes());
+        for it in &items {
+            buf.push(b'\n');
+            match it {
+                Ok(t) => buf.extend_from_slice(t.as_str().as_bytes()),
+                Err(r) => serde_json::to_writer(&mut buf, &**r)?,
+            }
+        }
+        Ok(buf)
+    });
+    let buf = buf.map_err(|e| ModelError::new_err(e.to_string()))?;
+    Ok(pyo3::types::PyBytes::new(py, &buf))
+}
+
+/// The reports of a `pack_reports` bytes object, in order; each is decoded on first use.
+#[pyfunction]
+fn unpack_reports(py: Python<'_>, blob: &[u8]) -> PyResult<Vec<NativeReport>> {
+    let buf = blob.to_vec();
+    let spans = py.detach(move || -> std::result::Result<_, String> {
+        let text = String::from_utf8(buf).map_err(|e| format!("packed reports: {e}"))?;
+        let body = text
+            .strip_prefix(PACK_HEADER)
+            .ok_or("packed reports: not a pack_reports blob (no header line)")?;
+        let mut spans = Vec::new();
+        if !body.is_empty() {
+            let lines = body
+                .strip_prefix('\n')
+                .ok_or("packed reports: no newline after the header")?;
+            let mut start = PACK_HEADER.len() + 1;
+            for line in lines.split('\n') {
+                spans.push((start, start + line.len()));
+                start += line.len() + 1;
+            }
+        }
+        Ok((Arc::<str>::from(text), spans))
+    });
+    let (buf, spans) = spans.map_err(InputError::new_err)?;
+    Ok(spans
+        .into_iter()
+        .map(|(start, end)| {
+            received(Text {
+                buf: buf.clone(),
+                start,
+                end,
+            })
+        })
+        .collect())
 }
 
 /// The one scenario of `tyreopt evaluate`, evaluated with the process-wide loader.
@@ -1009,6 +1137,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trace, m)?)?;
     m.add_function(wrap_pyfunction!(compile, m)?)?;
     m.add_function(wrap_pyfunction!(report_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(pack_reports, m)?)?;
+    m.add_function(wrap_pyfunction!(unpack_reports, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(option_names, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_names, m)?)?;

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import signal
 import time
 
@@ -52,6 +53,38 @@ def test_dask_equals_in_process(client):
     ref = texts(tyreopt.evaluate_many(mixed))
     assert texts(tdask.evaluate_many(client, mixed, chunk_size=2)) == ref
     assert json.loads(ref[0])["axles"][2]["tyre"] == "Tyre 3"
+
+
+def test_dask_reports_equal_in_process_reports(client):
+    """The reports a chunk brings back (decoded on the client on first use) are equal to the
+    in-process ones in every way the API shows; the chunks' futures hold lists of reports.
+    Scenarios built with their keys in another order, or equal dicts that are other objects,
+    give the same results."""
+    t = tyreopt.default_tyres()
+    m = tyreopt.default_missions()
+    sc = [{"tyre": t[i % 3], "payload_kg": 3000.0 * (i % 4), "step_m": 200,
+           "mission": m[i % 2]} for i in range(12)]
+    sc += [{"mission": tyreopt.default_missions()[1], "step_m": 200, "tyre": t[2],
+            "payload_kg": 3000.0},
+           {"step_m": 200, "rear_tyre": t[0], "tyre": t[1], "mission": m[0]}]
+    ref = tyreopt.evaluate_many(sc)
+    out = tdask.evaluate_many(client, sc, chunk_size=3)
+    assert out == ref
+    assert [r.to_dict() for r in out] == [r.to_dict() for r in ref]
+    assert [r.to_json() for r in out] == [r.to_json() for r in ref]
+    assert [r.feasible for r in out] == [r.feasible for r in ref]
+    assert [r.cost.total_per_100km for r in out] == [r.cost.total_per_100km for r in ref]
+    assert pickle.loads(pickle.dumps(out)) == ref
+    parts = client.gather(tdask.submit_many(client, sc, chunk_size=5))
+    assert [len(p) for p in parts] == [5, 5, 4]
+    assert all(isinstance(p, list) and all(isinstance(r, tyreopt.Report) for r in p)
+               for p in parts)
+    assert [r for p in parts for r in p] == ref
+    # a client that is not the default one
+    with distributed.Client(client.scheduler.address, set_as_default=False) as other:
+        assert texts(tdask.evaluate_many(other, sc, chunk_size=4)) == texts(ref)
+    with pytest.raises(tyreopt.InputError, match=r"scenarios\[1\]: must be a dict"):
+        tdask.evaluate_many(client, [sc[0], ["tyre"]])
 
 
 def test_killed_worker_mid_study(client):

@@ -7,6 +7,8 @@ import pickle
 import threading
 import time
 
+import pytest
+
 import tyreopt
 
 
@@ -100,3 +102,48 @@ def test_pickle_round_trip():
     # a list of reports (what a Dask task returns)
     rs = tyreopt.evaluate_many(sc)
     assert pickle.loads(pickle.dumps(rs)) == rs
+
+
+def test_received_reports_behave_as_computed():
+    """Reports that arrive as text (unpickled, or a Dask chunk's packed reports) decode on
+    first use: attributes, to_dict, to_json (compact and pretty), equality, feasible and
+    pickling are those of the computed reports."""
+    import tyreopt.dask as tdask
+    from tyreopt import _native
+
+    sc = scenarios(4) + [{"vehicle": "tractor-semitrailer-40t", "step_m": 200}]
+    rs = tyreopt.evaluate_many(sc)
+    texts = [r.to_json(False) for r in rs]
+    blob = _native.pack_reports([r._n for r in rs])
+    got = [tyreopt.Report(n) for n in _native.unpack_reports(blob)]
+    assert [g.to_json(False) for g in got] == texts  # the text as received, not re-encoded
+    assert got == rs and rs == got
+    assert [g.to_json() for g in got] == [r.to_json() for r in rs]  # pretty: decoded
+    assert [g.to_dict() for g in got] == [r.to_dict() for r in rs]
+    assert [g.feasible for g in got] == [r.feasible for r in rs]
+    assert got[4].axles[2]["position"] == rs[4].axles[2]["position"] == "trailer"
+    assert got[0].fuel.l_per_100km == rs[0].fuel.l_per_100km
+    assert got[1].flat() == rs[1].flat() and repr(got[1]) == repr(rs[1])
+    # a received report pickles to the same bytes as the computed one
+    assert [pickle.dumps(g) for g in got] == [pickle.dumps(r) for r in rs]
+    # re-packing received reports gives the same blob
+    assert _native.pack_reports([g._n for g in got]) == blob
+    # a chunk's list pickles as one blob and unpickles to equal reports
+    chunk = tdask._Reports(rs)
+    back = pickle.loads(pickle.dumps(chunk))
+    assert isinstance(back, list) and back == rs
+    assert [b.to_json(False) for b in back] == texts
+    assert _native.unpack_reports(_native.pack_reports([])) == []
+    assert pickle.loads(pickle.dumps(tdask._Reports())) == []
+
+
+def test_received_report_errors():
+    from tyreopt import _native
+
+    with pytest.raises(tyreopt.InputError, match="not a pack_reports blob"):
+        _native.unpack_reports(b"[1, 2]")
+    bad = tyreopt.Report(_native.report_from_json('{"fuel": 1}'))
+    with pytest.raises(tyreopt.InputError, match="report JSON"):
+        bad.feasible
+    with pytest.raises(tyreopt.InputError, match="report JSON"):
+        bad.to_json(pretty=True)

@@ -130,7 +130,8 @@ class Report:
     ``unit``, ``axles``, ``tyres``, ``load_kg``, ``load_per_tyre_kg`` [kg], ``tyre``,
     ``rrc_model``, ``rrc_mean`` [-], ``wear_mm_per_100km``, ``life_km``, ``surface_temp_c``,
     ``tyre_cost_per_100km``).
-    Picklable; equal when the underlying reports are equal.
+    Picklable (as its compact JSON text); equal when the underlying reports are equal. A
+    report that arrived as text (unpickled, or from a Dask worker) is decoded on first use.
     """
 
     __slots__ = ("_n", "_d")

@@ -6,7 +6,9 @@ chunk, with the GIL released). Tasks are ordinary futures: they show in the dash
 stream and progress panes under the ``tyreopt-evaluate`` / ``tyreopt-fleet`` prefixes, and
 ``distributed.progress(futures)`` draws the usual progress bar. A task whose worker dies is
 rerun elsewhere by the scheduler (each chunk is a pure function of its scenarios), so a study
-survives a lost worker with identical results.
+survives a lost worker with identical results. Each chunk travels to its worker as one
+pickled blob (each distinct truck-and-mission part once) and its reports come back as one
+bytes object (their compact JSON texts), received while the other tasks still run.
 
 Files named in the scenarios (TOML, roads, engine maps) must be readable by the workers under
 the same path (a shared file system), or be given as dicts / ``embedded:`` references.
@@ -30,14 +32,116 @@ def chunks(items: Sequence[Any], chunk_size: int) -> list[list[Any]]:
     return [items[i : i + chunk_size] for i in range(0, len(items), chunk_size)]
 
 
-def _run_chunk(scenarios: list[dict[str, Any]], threads: int | None) -> list[Report]:
-    return _evaluate_many(scenarios, threads=threads)
+class _Reports(list):
+    """One chunk's reports (a list of :class:`Report`), as a task returns them. It pickles as
+    one bytes object (``_native.pack_reports``: each report's compact JSON text on a line),
+    and unpickles in one native call into reports that are decoded on first use; so the
+    client decodes nothing to receive a chunk (it makes one small Python object per report).
+    """
+
+    __slots__ = ()
+
+    def __reduce__(self):
+        return (_unpack_reports, (_native.pack_reports([r._n for r in self]),))
+
+
+def _unpack_reports(blob: bytes) -> _Reports:
+    return _Reports(map(Report, _native.unpack_reports(blob)))
+
+
+def _as_text(reports: list[Report]) -> _Reports:
+    """The reports serialised now, in the task (in parallel with the other workers), rather
+    than when the worker sends them (after the last task, when the client is waiting)."""
+    return _unpack_reports(_native.pack_reports([r._n for r in reports]))
 
 
 def _run_chunk_blob(blob: bytes, threads: int | None) -> list[Report]:
     import pickle
 
-    return _evaluate_many(pickle.loads(blob), threads=threads)
+    rests, rows = pickle.loads(blob)
+    rests = [pickle.loads(r) for r in rests]
+    scenarios = []
+    for ri, fit, keys in rows:
+        rest = rests[ri]
+        scenarios.append({k: fit[k] if k in fit else rest[k] for k in keys})
+    return _as_text(_evaluate_many(scenarios, threads=threads))
+
+
+# Options that do not change what is compiled (the truck on the mission).
+_FITMENT_KEYS = ("tyre", "steer_tyre", "drive_tyre", "rear_tyre", "trailer_tyre", "rrc_model",
+                 "rrc_policy", "rrc_samples")
+_FITMENT_SET = frozenset(_FITMENT_KEYS)
+
+
+def _split(scenarios: Sequence[dict[str, Any]]) -> tuple[list[bytes], list[tuple]]:
+    """Each scenario as its pickled compile part (the options but the fitment's: what is
+    compiled, the same bytes for the same truck and mission built the same way) and a row
+    (fitment options, key order)."""
+    import pickle
+
+    rests, rows = [], []
+    for i, s in enumerate(scenarios):
+        if not isinstance(s, dict):
+            raise _native.InputError(f"scenarios[{i}]: must be a dict of evaluate options")
+        rest, fit = {}, {}
+        for k, v in s.items():
+            if k in _FITMENT_SET:
+                fit[k] = v
+            else:
+                rest[k] = v
+        rests.append(pickle.dumps(rest, protocol=5))
+        rows.append((fit, tuple(s)))
+    return rests, rows
+
+
+def _pack(rests: list[bytes], rows: list[tuple], idx: list[int]) -> bytes:
+    """The blob of one chunk (scenarios ``idx``): its distinct compile parts once each, then
+    one (compile part, fitment options, key order) row per scenario."""
+    import pickle
+
+    local: dict[bytes, int] = {}
+    out = []
+    for i in idx:
+        r = rests[i]
+        j = local.setdefault(r, len(local))
+        fit, keys = rows[i]
+        out.append((j, fit, keys))
+    return pickle.dumps((list(local), out), protocol=5)
+
+
+def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int,
+            threads: int | None, group: bool) -> tuple[list[Any], list[int]]:
+    """The chunk tasks and the order of the scenarios in them (input indices)."""
+    import hashlib
+
+    if not isinstance(chunk_size, int) or chunk_size < 1:
+        raise _native.InputError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
+    rests, rows = _split(scenarios)
+    if group:
+        # Scenarios with the same compile part go into the same chunks (so each chunk
+        # compiles as few missions as possible), the groups in order of first appearance.
+        groups: dict[bytes, list[int]] = {}
+        for i, r in enumerate(rests):
+            groups.setdefault(r, []).append(i)
+        order = [i for g in groups.values() for i in g]
+    else:
+        order = list(range(len(rests)))
+    # Each chunk travels as one pickled blob: `client.submit` walks every nested argument in
+    # Python looking for futures (~0.4 ms per scenario dict, serially, on the client), and
+    # dask's `tokenize` as much again; on bytes both are free. A chunk holds each distinct
+    # compile part (the truck and mission dicts) once. The keys' token is a content hash of
+    # the blobs, so the same study gets the same keys.
+    blobs = [_pack(rests, rows, order[i : i + chunk_size])
+             for i in range(0, len(order), chunk_size)]
+    h = hashlib.blake2b(repr(threads).encode(), digest_size=16)
+    for b in blobs:
+        h.update(b)
+    token = h.hexdigest()
+    keys = [f"tyreopt-evaluate-{token}-{i}" for i in range(len(blobs))]
+    if not blobs:
+        return [], order
+    # One message to the scheduler for all tasks (submit sends one per task).
+    return client.map(_run_chunk_blob, blobs, key=keys, threads=threads), order
 
 
 def submit_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int = 64,
@@ -45,35 +149,7 @@ def submit_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: in
     """Submit the chunks as tasks; returns one future per chunk (a list of reports each), in
     order — for ``distributed.progress``, ``as_completed`` or ``client.gather``. ``threads``:
     rayon threads per task (default 1: Dask's worker threads give the parallelism)."""
-    import hashlib
-    import pickle
-
-    parts = chunks(scenarios, chunk_size)
-    # Each chunk travels as one pickled blob: `client.submit` walks every nested argument in
-    # Python looking for futures (~0.4 ms per scenario dict, serially, on the client), and
-    # dask's `tokenize` as much again; on bytes both are free. The keys' token is a content
-    # hash of the blobs, so the same study gets the same keys.
-    blobs = [pickle.dumps(p, protocol=5) for p in parts]
-    h = hashlib.blake2b(repr(threads).encode(), digest_size=16)
-    for b in blobs:
-        h.update(b)
-    token = h.hexdigest()
-    return [
-        client.submit(_run_chunk_blob, b, threads, key=f"tyreopt-evaluate-{token}-{i}")
-        for i, b in enumerate(blobs)
-    ]
-
-
-# Options that do not change what is compiled (the truck on the mission).
-_FITMENT_KEYS = ("tyre", "steer_tyre", "drive_tyre", "rear_tyre", "trailer_tyre", "rrc_model",
-                 "rrc_policy", "rrc_samples")
-
-
-def _compile_key(scenario: dict[str, Any]) -> str:
-    import json
-
-    rest = {k: v for k, v in scenario.items() if k not in _FITMENT_KEYS}
-    return json.dumps(rest, sort_keys=True, default=str)
+    return _submit(client, list(scenarios), chunk_size, threads, group=False)[0]
 
 
 def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int = 64,
@@ -83,22 +159,29 @@ def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: 
     to the in-process run. ``group``: put scenarios with the same truck and mission into the
     same chunks (so each chunk compiles as few missions as possible); the output order is
     still the input order. ``progress``: also draw ``distributed.progress`` (a notebook
-    widget, or a text bar in a terminal)."""
-    scenarios = list(scenarios)
-    order = list(range(len(scenarios)))
-    if group:
-        keys = [_compile_key(s) for s in scenarios]
-        order.sort(key=keys.__getitem__)  # stable: input order within a group
-    futures = submit_many(client, [scenarios[i] for i in order], chunk_size=chunk_size,
-                          threads=threads)
+    widget, or a text bar in a terminal).
+
+    Each chunk's reports arrive as one bytes object and are decoded lazily, on first use
+    (attribute access, ``to_dict``, equality); ``to_json(pretty=False)`` is their text as
+    computed on the worker."""
+    futures, order = _submit(client, list(scenarios), chunk_size, threads, group)
     if progress:
         from distributed import progress as _progress
 
         _progress(futures)
-    flat = [r for part in client.gather(futures) for r in part]
-    out: list[Report] = [None] * len(flat)  # type: ignore[list-item]
-    for j, i in enumerate(order):
-        out[i] = flat[j]
+    # Each chunk's reports are fetched as soon as its task finishes (while the other tasks
+    # still run), not all after the last one.
+    from distributed import as_completed
+
+    index = {f.key: i for i, f in enumerate(futures)}
+    parts: list[list[Report]] = [[]] * len(futures)
+    for f, part in as_completed(futures, loop=client.loop, with_results=True):
+        parts[index[f.key]] = part
+    out: list[Report] = [None] * len(order)  # type: ignore[list-item]
+    it = iter(order)
+    for part in parts:
+        for r in part:
+            out[next(it)] = r
     return out
 
 
