@@ -38,9 +38,10 @@ def _overhead_of(label: str, n: int, kw: dict) -> None:
     print(f"  Python overhead per evaluate: median {med(over)*1e6:.2f} µs, "
           f"10th percentile {over[n // 10]*1e6:.2f} µs, 90th {over[9 * n // 10]*1e6:.2f} µs; "
           f"median wall time minus the Rust loop's: {(med(py) - r_med)*1e6:.2f} µs")
+    return med(over)
 
 
-def overhead(n: int, tmp: str) -> None:
+def overhead(n: int, tmp: str) -> dict[str, float]:
     """Per call: wall time of tyreopt.evaluate() minus the Rust work of that same call (timed
     inside it), so machine load that slows both cancels out. Two scenarios: a 1 km road (the
     call path itself) and LongHaul at step_m=200 (100 km; after the Rust work has been through
@@ -50,8 +51,8 @@ def overhead(n: int, tmp: str) -> None:
     road = os.path.join(tmp, "road_1km.csv")
     with open(road, "w") as f:
         f.write("distance_m,speed_kmh,grade_pct\n0,60,0\n1000,60,0\n")
-    _overhead_of("1 km road", n, {"road": road, "step_m": 200.0})
-    _overhead_of("LongHaul step_m=200", n, {"step_m": 200.0})
+    return {"1 km road": _overhead_of("1 km road", n, {"road": road, "step_m": 200.0}),
+            "LongHaul": _overhead_of("LongHaul step_m=200", n, {"step_m": 200.0})}
 
 
 def scenarios(n: int) -> list[dict]:
@@ -74,7 +75,7 @@ def best_of(k: int, f) -> float:
     return min(ts)
 
 
-def threads(n: int) -> None:
+def threads(n: int) -> float:
     sc = scenarios(n)
     tyreopt.evaluate_many(sc[:10])
     out = {}
@@ -85,49 +86,132 @@ def threads(n: int) -> None:
         print(f"evaluate_many, {n} scenarios, {k} thread(s): {out[k]:.3f} s ({n/out[k]:.0f}/s), "
               f"CPU time / wall time {cpu/out[k]:.2f}")
     print(f"  speed-up 1 -> 2 threads: {out[1]/out[2]:.2f}x")
+    return out[1] / out[2]
 
 
-def dask(n: int, chunk: int) -> None:
+def _phases(client, sc: list[dict], chunk: int) -> dict[str, float]:
+    """One run of tyreopt.dask.evaluate_many, its time line from the task stream (the
+    workers' clocks are this machine's): `head`, from the call to the first task's start
+    (the client prepares and submits the chunks); `tail`, from the last task's end to the
+    return (the last results sent, received and put in input order); the workers' compute
+    time in all; and the client's CPU time (this process: the client and LocalCluster's
+    scheduler)."""
+    import distributed
+    import tyreopt.dask as tdask
+
+    with distributed.get_task_stream(client) as ts:
+        t0, c0 = time.time(), time.process_time()
+        tdask.evaluate_many(client, sc, chunk_size=chunk)
+        t1, c1 = time.time(), time.process_time()
+    ss = [s for task in ts.data for s in task["startstops"] if s["action"] == "compute"]
+    return {"total": t1 - t0, "cpu": c1 - c0,
+            "head": min(s["start"] for s in ss) - t0, "tail": t1 - max(s["stop"] for s in ss),
+            "compute": sum(s["stop"] - s["start"] for s in ss)}
+
+
+def _workers_cpu(client) -> float:
+    return sum(client.run(time.process_time).values())
+
+
+def dask(n: int, chunk: int, reps: int) -> dict:
+    """Dask on a 1-worker and a 2-worker LocalCluster (one thread per worker process, both
+    clusters up together), the runs alternating 1, 2, 1, 2, ... so that each pair sees the
+    same machine load; the speed-up is the median of the pairs' ratios.
+
+    What bounds the speed-up is the client-side cost: the CPU time of this process during a
+    run (preparing and submitting the chunks, LocalCluster's scheduler, receiving the reports)
+    against the workers' CPU time (their processes', over the run). CPU times hardly change
+    with the machine's load, wall times do; counting all of the client's CPU time as serial
+    (pessimistic: most of it overlaps the workers'), 2 workers can be at most
+    (C + W) / (C + W / 2) times faster than 1. C is net of what this process spends with
+    both clusters idle (their schedulers' and clients' periodic work, per second of wall
+    time, measured first), which is not a cost of the study."""
     import distributed
     import tyreopt.dask as tdask
 
     sc = scenarios(n)
     ref = [r.to_json(False) for r in tyreopt.evaluate_many(sc)]
-    times = {}
-    for workers in (1, 2):
-        with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                      dashboard_address=None) as cluster, \
-                distributed.Client(cluster) as client:
-            tdask.evaluate_many(client, sc[: chunk * workers], chunk_size=chunk)  # warm workers
-            ts = []
-            for _ in range(2):
-                t0 = time.perf_counter()
-                out = tdask.evaluate_many(client, sc, chunk_size=chunk)
-                ts.append(time.perf_counter() - t0)
-            assert [r.to_json(False) for r in out] == ref, "Dask results differ"
-            times[workers] = min(ts)
-            print(f"dask, {n} evaluations, {workers} worker(s): {times[workers]:.2f} s "
-                  f"({n/times[workers]:.0f}/s)")
-    print(f"  speed-up 1 -> 2 workers: {times[1]/times[2]:.2f}x (results identical to in-process)")
+    med = statistics.median
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as c1, \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     dashboard_address=None) as c2, \
+            distributed.Client(c1, set_as_default=False) as k1, \
+            distributed.Client(c2, set_as_default=False) as k2:
+        clients = {1: k1, 2: k2}
+        for w, k in clients.items():
+            tdask.evaluate_many(k, sc[: chunk * w], chunk_size=chunk)  # warm the workers
+        p0, t0 = time.process_time(), time.perf_counter()
+        time.sleep(2.0)
+        idle = (time.process_time() - p0) / (time.perf_counter() - t0)
+        print(f"dask: this process with both clusters idle: {idle:.3f} s of CPU per s")
+        wall: dict[int, list[float]] = {1: [], 2: []}
+        cpu: dict[int, list[float]] = {1: [], 2: []}
+        wcpu: dict[int, list[float]] = {1: [], 2: []}
+        for _ in range(reps):
+            for w, k in clients.items():
+                w0 = _workers_cpu(k)
+                t0, p0 = time.perf_counter(), time.process_time()
+                out = tdask.evaluate_many(k, sc, chunk_size=chunk)
+                wall[w].append(time.perf_counter() - t0)
+                cpu[w].append(time.process_time() - p0 - idle * wall[w][-1])
+                wcpu[w].append(_workers_cpu(k) - w0)
+                assert [r.to_json(False) for r in out] == ref, "Dask results differ"
+                del out
+        ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
+        share = {w: med(c / (c + x) for c, x in zip(cpu[w], wcpu[w])) for w in (1, 2)}
+        for w in (1, 2):
+            print(f"dask, {n} evaluations, {w} worker(s), {reps} runs: median {med(wall[w]):.2f} s "
+                  f"({n/med(wall[w]):.0f}/s; min {min(wall[w]):.2f}, max {max(wall[w]):.2f}); "
+                  f"CPU time: client {med(cpu[w]):.3f} s (net of idle), workers {med(wcpu[w]):.2f} s "
+                  f"(client share {share[w]:.1%})")
+        print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
+              f"{', '.join(f'{r:.2f}' for r in ratios)}; results identical to in-process)")
+        ph = {w: _phases(k, sc, chunk) for w, k in clients.items()}
+    for w, p in ph.items():
+        print(f"  one more run, {w} worker(s), from the task stream: {p['total']:.2f} s; before "
+              f"the first task {p['head']:.3f} s, after the last {p['tail']:.3f} s; the "
+              f"workers' compute {p['compute']:.2f} s in all; client CPU {p['cpu']:.3f} s")
+    c, x = med(cpu[1]), med(wcpu[1])
+    return {"ratio": med(ratios), "ratio_min": ratios[0], "ratio_max": ratios[-1],
+            "t1": med(wall[1]), "t2": med(wall[2]), "share_1": share[1], "share_2": share[2],
+            "bound": (c + x) / (c + x / 2), "reps": reps}
 
 
 def main() -> None:
+    import os
+
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--calls", type=int, default=2000)
     ap.add_argument("--many-n", type=int, default=2000)
     ap.add_argument("--dask-n", type=int, default=10000)
     ap.add_argument("--chunk", type=int, default=250)
+    ap.add_argument("--reps", type=int, default=5, help="Dask runs per cluster size")
     a = ap.parse_args()
     if _native._debug_build:
         print("warning: the installed tyreopt is a dev-profile build (scripts/test's); its "
               "times are not the release numbers (see the README to install a release build)")
     import tempfile
 
+    load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
-        overhead(a.calls, tmp)
-    threads(a.many_n)
-    dask(a.dask_n, a.chunk)
-    print("cpu count:", __import__("os").cpu_count(), " load:", __import__("os").getloadavg())
+        over = overhead(a.calls, tmp)
+    thr = threads(a.many_n)
+    d = dask(a.dask_n, a.chunk, a.reps)
+    load1 = os.getloadavg()
+    print()
+    print("summary")
+    print(f"  Python overhead per evaluate (median): {over['1 km road']*1e6:.1f} µs "
+          f"(1 km road), {over['LongHaul']*1e6:.1f} µs (LongHaul step_m=200)")
+    print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): {thr:.2f}x")
+    print(f"  Dask 1 -> 2 workers ({a.dask_n} evaluations, chunk {a.chunk}): median "
+          f"{d['ratio']:.2f}x over {d['reps']} pairs (min {d['ratio_min']:.2f}, max "
+          f"{d['ratio_max']:.2f}); {d['t1']:.2f} s -> {d['t2']:.2f} s")
+    print(f"  Dask client-side cost: {d['share_1']:.1%} (1 worker) / {d['share_2']:.1%} "
+          f"(2 workers) of all CPU time (client + workers), bounding 1 -> 2 workers at "
+          f"{d['bound']:.2f}x")
+    print(f"  cpu count {os.cpu_count()}; load average (1, 5, 15 min) at start "
+          f"{', '.join(f'{x:.2f}' for x in load0)}, at end {', '.join(f'{x:.2f}' for x in load1)}")
 
 
 if __name__ == "__main__":
