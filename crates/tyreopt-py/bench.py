@@ -89,13 +89,13 @@ def threads(n: int) -> float:
     return out[1] / out[2]
 
 
-def _phases(client, sc: list[dict], chunk: int) -> dict[str, float]:
+def _phases(client, sc: list[dict], chunk: int, idle: float) -> dict[str, float]:
     """One run of tyreopt.dask.evaluate_many, its time line from the task stream (the
     workers' clocks are this machine's): `head`, from the call to the first task's start
     (the client prepares and submits the chunks); `tail`, from the last task's end to the
     return (the last results sent, received and put in input order); the workers' compute
     time in all; and the client's CPU time (this process: the client and LocalCluster's
-    scheduler)."""
+    scheduler), net of ``idle`` CPU seconds per second."""
     import distributed
     import tyreopt.dask as tdask
 
@@ -104,7 +104,7 @@ def _phases(client, sc: list[dict], chunk: int) -> dict[str, float]:
         tdask.evaluate_many(client, sc, chunk_size=chunk)
         t1, c1 = time.time(), time.process_time()
     ss = [s for task in ts.data for s in task["startstops"] if s["action"] == "compute"]
-    return {"total": t1 - t0, "cpu": c1 - c0,
+    return {"total": t1 - t0, "cpu": c1 - c0 - idle * (t1 - t0),
             "head": min(s["start"] for s in ss) - t0, "tail": t1 - max(s["stop"] for s in ss),
             "compute": sum(s["stop"] - s["start"] for s in ss)}
 
@@ -167,11 +167,11 @@ def dask(n: int, chunk: int, reps: int) -> dict:
                   f"(client share {share[w]:.1%})")
         print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
               f"{', '.join(f'{r:.2f}' for r in ratios)}; results identical to in-process)")
-        ph = {w: _phases(k, sc, chunk) for w, k in clients.items()}
+        ph = {w: _phases(k, sc, chunk, idle) for w, k in clients.items()}
     for w, p in ph.items():
         print(f"  one more run, {w} worker(s), from the task stream: {p['total']:.2f} s; before "
               f"the first task {p['head']:.3f} s, after the last {p['tail']:.3f} s; the "
-              f"workers' compute {p['compute']:.2f} s in all; client CPU {p['cpu']:.3f} s")
+              f"workers' compute {p['compute']:.2f} s in all; client CPU {p['cpu']:.3f} s (net of idle)")
     c, x = med(cpu[1]), med(wcpu[1])
     return {"ratio": med(ratios), "ratio_min": ratios[0], "ratio_max": ratios[-1],
             "t1": med(wall[1]), "t2": med(wall[2]), "share_1": share[1], "share_2": share[2],
