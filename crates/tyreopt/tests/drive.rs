@@ -48,8 +48,11 @@ fn whole_run_energy_balance_and_independent_identities() {
             e.engine_positive,
             e.demand_sum()
         );
-        // Grade work equals m·g·Δh of the resampled road (independent of the loop).
-        let mgh = c.loads().mass_kg * G * c.cycle().altitude_change_m / 3.6e6;
+        // Grade work equals m·g·Σ sin α·ds of the resampled road (VECTO's E_grad; with the
+        // grade a tangent this is slightly less than m·g·Δh), independent of the loop.
+        let cy = c.cycle();
+        let rise: f64 = cy.sin_a.iter().zip(&cy.ds_m).map(|(s, d)| s * d).sum();
+        let mgh = c.loads().mass_kg * G * rise / 3.6e6;
         assert!(
             (e.grade - mgh).abs() < 1e-6 * e.engine_positive,
             "{road}: grade {} vs mgh {mgh}",

@@ -3,14 +3,32 @@
 //! The thesis differentiated the raw speed-limit profile, so its accelerations had "very high
 //! values" (3.1.2). We build the trace a driver could actually drive (docs/MODEL.md §4):
 //! 1. resample the road on a uniform grid of `step_m` (the altitude profile h(s) is built from
-//!    the rows' grades, h += grade/100 · Δs; a cell's sin α = Δh/ds, since distance runs along
-//!    the road, so total climb is preserved exactly; the lowest target speed within a cell);
+//!    the rows' grades, h += grade/100 · Δs, so total climb is Σ Δs·grade/100 exactly; a
+//!    cell's grade is its rise over run g = Δh/ds, a tangent, and the forces use
+//!    sin α = sin(atan g) and cos α = cos(atan g); the lowest target speed within a cell);
 //! 2. stops (VECTO `<stop>`) pin the speed to 0 at their grid node, with idling for their time;
 //! 3. a backward pass brakes early for every lower limit ahead at the deceleration limit of the
 //!    `.vacc` table (VECTO `Truck.vacc`: −1 m/s² at low speed, −0.5 m/s² above 60 km/h);
 //! 4. a forward pass accelerates at the `.vacc` limit but never beyond what the engine can do:
 //!    the full-load traction of the best gear, less a safety margin, minus the resistances at a
 //!    reference RRC — so on a climb the truck slows down instead of demanding torque it lacks.
+//!
+//! That is the `simple` driver ([`DriverModel::Simple`], the default). The `vecto` driver
+//! ([`DriverModel::Vecto`], [`super::lookahead`]) replaces steps 3–4 by VECTO's: look-ahead
+//! coasting before each lower target (its deceleration decision factor), braking at the
+//! `.vacc` limit only from where the braking curve is reached, and overspeed on descents.
+//!
+//! **Grade convention.** VECTO's `<grad>` [%] is a tangent, 100·Δh/Δx: its cycle reader builds
+//! the altitude as h += Δs·grad/100 and its vehicle model takes α = atan(grad/100),
+//! F_grade = m·g·sin α, F_roll = m·g·RRC·cos α (`VectoMath.InclinationToAngle`,
+//! `DrivingCycleDataReader`, `Vehicle.cs`), with s the distance travelled; the grade work in
+//! its `.vsum` is m·g·Σ sin α·Δs. FASTSim does the same: grade is rise over run, the ascent and
+//! rolling powers use `grade.atan().sin()` and `grade.atan().cos()` (NREL/fastsim,
+//! `rust/fastsim-core/src/simdrive/simdrive_impl.rs`, `set_power_calcs`) and the elevation is
+//! Σ dist·grade (`rust/fastsim-core/src/cycle.rs`, `delta_elev_m`). tyreopt follows both: the
+//! altitude from the tangent, the forces from sin(atan g) and cos(atan g) per cell. (Before, a
+//! cell's Δh/ds was read as a sine, which overstated the grade force by 1/cos α: +0.18 % at
+//! 6 %.)
 //!
 //! The trace depends on the truck and mission only (a reference tyre sets the wheel radius and
 //! RRC for step 4), so every tyre is evaluated on exactly the same drive — fair comparisons,
@@ -24,6 +42,19 @@ use crate::error::{Error, Result, check_range};
 use crate::truck::Curve;
 use crate::units::{G, kmh_to_mps};
 use serde::{Deserialize, Serialize};
+
+/// Which driver turns the road into a speed trace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DriverModel {
+    /// Brake early at the `.vacc` limit before every lower limit, accelerate at the `.vacc`
+    /// limit within the traction (module docs, steps 3–4).
+    #[default]
+    Simple,
+    /// VECTO's driver: look-ahead coasting with its decision factor, then braking at the
+    /// `.vacc` limit; overspeed on descents ([`super::lookahead`]).
+    Vecto,
+}
 
 /// Driver-model settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,6 +72,12 @@ pub struct DriverSettings {
     /// Longest cell \[m\] a run of constant-speed cruise cells is merged into (altitude change and
     /// mean square curvature kept exactly); `step_m` or less disables merging.
     pub max_merged_step_m: f64,
+    /// The driver: `simple` (default) or `vecto`.
+    pub model: DriverModel,
+    /// Overspeed on descents \[km/h\] the `vecto` driver allows above targets over 50 km/h
+    /// (VECTO's declaration value: 5 in early 3.x builds, 2.5 from about 3.2 on); must be 0
+    /// for the `simple` driver.
+    pub overspeed_kmh: f64,
 }
 
 impl Default for DriverSettings {
@@ -51,6 +88,8 @@ impl Default for DriverSettings {
             traction_margin_pct: 10.0,
             reference_rrc: 0.0065,
             max_merged_step_m: 50.0,
+            model: DriverModel::Simple,
+            overspeed_kmh: 0.0,
         }
     }
 }
@@ -71,6 +110,18 @@ impl DriverSettings {
             0.0,
             0.05,
         )?;
+        check_range(
+            "mission.driver.overspeed_kmh",
+            self.overspeed_kmh,
+            0.0,
+            20.0,
+        )?;
+        if self.model == DriverModel::Simple && self.overspeed_kmh != 0.0 {
+            return Err(Error::invalid(
+                "mission.driver.overspeed_kmh",
+                "only the vecto driver (model = \"vecto\") allows overspeed; set it to 0",
+            ));
+        }
         Ok(())
     }
 }
@@ -97,6 +148,11 @@ pub struct VehicleForDriver {
     pub air_density_kg_m3: f64,
     /// Maximum tractive force at the wheels \[N\] vs speed [m/s] (best gear at full load).
     pub max_traction_n: Curve,
+    /// Resisting force at the wheels \[N\] (≥ 0) vs speed [m/s] when coasting in gear with the
+    /// engine motored: engine drag, auxiliaries and driveline losses
+    /// ([`super::lookahead::coast_drag_curve`]; an approximation of what the drive loop will
+    /// compute). Used by the `vecto` driver only.
+    pub coast_drag_n: Curve,
 }
 
 /// A compiled drive: the feasible speed trace on a uniform distance grid.
@@ -121,10 +177,15 @@ pub struct Cycle {
     pub accel_mps2: Vec<f64>,
     /// Per cell: duration \[s\].
     pub dt_s: Vec<f64>,
-    /// Per cell: sin of the road angle [-].
+    /// Per cell: sin of the road angle [-], sin(atan g) with g the rise over run (merged
+    /// cells: the mean over their fine cells, so Σ sin α·ds is kept).
     pub sin_a: Vec<f64>,
-    /// Per cell: cos of the road angle [-].
+    /// Per cell: cos of the road angle [-], cos(atan g) (merged cells: the mean, so
+    /// Σ cos α·ds is kept).
     pub cos_a: Vec<f64>,
+    /// Per cell: the `vecto` driver coasts here — the speed follows the coasting dynamics
+    /// exactly (engine at drag, see [`super::lookahead`]); always false for `simple`.
+    pub coast: Vec<bool>,
     /// Per cell: road curvature [1/m] as the tyres see it: the road's own where it has one,
     /// otherwise the curvature that gives the mission's r.m.s. lateral acceleration at the
     /// cell's speed, a_y/v² (bounded by a 15 m turning radius at low speed).
@@ -133,7 +194,8 @@ pub struct Cycle {
     pub v_target_mps: Vec<f64>,
     /// Per node: standstill time \[s\] (stops).
     pub stop_s: Vec<f64>,
-    /// Total altitude change \[m\] (end − start), from the resampled grades.
+    /// Total altitude change \[m\] (end − start), from the resampled grades: Σ Δs·grade/100.
+    /// (The grade work is m·g·Σ sin α·ds, slightly less in magnitude, as in VECTO.)
     pub altitude_change_m: f64,
     /// Total distance \[m\].
     pub distance_m: f64,
@@ -268,20 +330,21 @@ pub fn compile(
     let mut cos_a = Vec::with_capacity(n);
     let mut vt = Vec::with_capacity(n);
     let mut curv = Vec::with_capacity(n);
+    let mut h_node = Vec::with_capacity(n + 1);
     let mut hint = 0usize;
     let mut row = 0usize;
     let mut h_prev = alt_at(s0, &mut hint);
     let h_start = h_prev;
+    h_node.push(h_prev);
     for c in 0..n {
         let a = s0 + c as f64 * ds;
         let b = a + ds;
         let h_b = alt_at(b.min(s_end), &mut hint);
-        let slope = (h_b - h_prev) / ds;
+        let (sa, ca) = grade_sin_cos((h_b - h_prev) / ds);
         h_prev = h_b;
-        // Distance is measured along the road, so the altitude gained per metre is sin α.
-        let sa = slope.clamp(-0.99, 0.99);
+        h_node.push(h_b);
         sin_a.push(sa);
-        cos_a.push((1.0 - sa * sa).sqrt());
+        cos_a.push(ca);
         // rows overlapping [a, b): lowest target speed and largest curvature
         while row + 1 < nrow && road.distance_m[row + 1] <= a {
             row += 1;
@@ -311,6 +374,8 @@ pub fn compile(
                 v_node,
                 v_target: vec![v; cells],
                 sin_a,
+                cos_a,
+                coast: vec![false; cells],
                 curv,
                 stop_s: vec![0.0; cells + 1],
                 altitude_change_m: h_prev - h_start,
@@ -325,60 +390,60 @@ pub fn compile(
         let right = if i < n { vt[i] } else { f64::INFINITY };
         vlim_node[i] = vlim_node[i].min(left).min(right);
     }
-    // Backward pass: brake early at the deceleration limit.
-    let mut v = vlim_node.clone();
-    let mut dec_at = CurveCursor::new(&limits.dec);
-    for i in (0..n).rev() {
-        let vn = v[i + 1];
-        let dec = -dec_at.at(vn).min(-1e-3); // > 0
-        let reach = (vn * vn + 2.0 * dec * ds).sqrt();
-        if v[i] > reach {
-            v[i] = reach;
-        }
-    }
-    // Forward pass: accelerate within the .vacc limit and the engine's traction.
-    let margin = 1.0 - settings.traction_margin_pct / 100.0;
-    let k_air = 0.5 * veh.air_density_kg_m3 * veh.cd_a_m2;
-    let crawl = 1.0; // m/s: below this, starting traction (first gear, clutch slip) applies
-    let mut traction_at = CurveCursor::new(&veh.max_traction_n);
-    let mut acc_at = CurveCursor::new(&limits.acc);
-    for i in 0..n {
-        let v0 = v[i];
-        let vq = v0.max(crawl);
-        let f_res =
-            veh.mass_kg * G * (settings.reference_rrc * cos_a[i] + sin_a[i]) + k_air * vq * vq;
-        let a_trac = (margin * traction_at.at(vq) - f_res) / veh.effective_mass_kg;
-        let a_lim = acc_at.at(v0).min(a_trac);
-        let mut v1sq = v0 * v0 + 2.0 * a_lim * ds;
-        if v1sq < crawl * crawl && a_lim < 0.0 {
-            // Too steep even at crawl speed in the lowest gear.
-            let f0 = margin * veh.max_traction_n.at(crawl);
-            let need = veh.mass_kg * G * (settings.reference_rrc * cos_a[i] + sin_a[i]);
-            if f0 < need {
-                return Err(Error::invalid(
-                    format!("road {}", road.name),
-                    format!(
-                        "the truck cannot climb the grade at {:.0} m ({:.1} %): needs {:.0} N, the engine gives {:.0} N in first gear",
-                        s0 + i as f64 * ds,
-                        sin_a[i].atan().tan() * 100.0,
-                        need,
-                        f0
-                    ),
-                ));
+    let mut accel = AccelLimit {
+        margin: 1.0 - settings.traction_margin_pct / 100.0,
+        k_air: 0.5 * veh.air_density_kg_m3 * veh.cd_a_m2,
+        ds,
+        rrc: settings.reference_rrc,
+        veh,
+        traction_at: CurveCursor::new(&veh.max_traction_n),
+        acc_at: CurveCursor::new(&limits.acc),
+    };
+    let at = |i: usize| (road.name.as_str(), s0 + i as f64 * ds);
+    let (v, coast) = match settings.model {
+        DriverModel::Simple => {
+            // Backward pass: brake early at the deceleration limit.
+            let mut v = vlim_node.clone();
+            let mut dec_at = CurveCursor::new(&limits.dec);
+            for i in (0..n).rev() {
+                let vn = v[i + 1];
+                let dec = -dec_at.at(vn).min(-1e-3); // > 0
+                let reach = (vn * vn + 2.0 * dec * ds).sqrt();
+                if v[i] > reach {
+                    v[i] = reach;
+                }
             }
-            v1sq = crawl * crawl;
+            // Forward pass: accelerate within the .vacc limit and the engine's traction.
+            for i in 0..n {
+                let v1 = accel.v1(v[i], sin_a[i], cos_a[i], || at(i))?;
+                if v[i + 1] > v1 {
+                    v[i + 1] = v1;
+                }
+                if v[i] == 0.0 && v[i + 1] == 0.0 {
+                    // two consecutive stop nodes: let the truck creep through the cell
+                    v[i + 1] = (2.0 * limits.acc.at(0.0) * ds)
+                        .sqrt()
+                        .min(vlim_node[i + 1].max(CRAWL_MPS));
+                }
+            }
+            (v, vec![false; n])
         }
-        let v1 = v1sq.max(0.0).sqrt();
-        if v[i + 1] > v1 {
-            v[i + 1] = v1;
-        }
-        if v[i] == 0.0 && v[i + 1] == 0.0 {
-            // two consecutive stop nodes: let the truck creep through the cell
-            v[i + 1] = (2.0 * limits.acc.at(0.0) * ds)
-                .sqrt()
-                .min(vlim_node[i + 1].max(crawl));
-        }
-    }
+        DriverModel::Vecto => super::lookahead::vecto_trace(
+            &super::lookahead::Grid {
+                ds,
+                sin_a: &sin_a,
+                cos_a: &cos_a,
+                h: &h_node,
+                vt: &vt,
+                vlim: &vlim_node,
+            },
+            limits,
+            veh,
+            settings.reference_rrc,
+            settings.overspeed_kmh,
+            |i, v0| accel.v1(v0, sin_a[i], cos_a[i], || at(i)),
+        )?,
+    };
     Ok(assemble(
         FineGrid {
             name: road.name.clone(),
@@ -386,6 +451,8 @@ pub fn compile(
             v_node: v,
             v_target: vt,
             sin_a,
+            cos_a,
+            coast,
             curv,
             stop_s,
             altitude_change_m: h_prev - h_start,
@@ -393,6 +460,73 @@ pub fn compile(
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
     ))
+}
+
+/// sin α and cos α [-] of a road whose grade is `g` = rise over run [-] (a tangent, as VECTO's
+/// and FASTSim's grades are): sin(atan g), cos(atan g).
+pub fn grade_sin_cos(g: f64) -> (f64, f64) {
+    let a = g.atan();
+    (a.sin(), a.cos())
+}
+
+/// Below this speed \[m/s\] starting traction (first gear, clutch slip) applies.
+const CRAWL_MPS: f64 = 1.0;
+
+/// The forward pass's acceleration limit: the `.vacc` acceleration, and the full-load traction
+/// less the margin minus the resistances at the reference RRC.
+struct AccelLimit<'a> {
+    /// 1 − traction margin [-].
+    margin: f64,
+    /// ½·ρ·CdA [kg/m].
+    k_air: f64,
+    /// Cell length \[m\].
+    ds: f64,
+    /// Reference RRC [-].
+    rrc: f64,
+    veh: &'a VehicleForDriver,
+    traction_at: CurveCursor<'a>,
+    acc_at: CurveCursor<'a>,
+}
+
+impl AccelLimit<'_> {
+    /// The highest speed [m/s] at the end of a cell of sin α `sa`, cos α `ca` [-] entered at
+    /// `v0` [m/s]; an error naming the road and the position \[m\] `at()` gives if the truck
+    /// cannot climb it even at crawl speed in the lowest gear.
+    fn v1<'r>(
+        &mut self,
+        v0: f64,
+        sa: f64,
+        ca: f64,
+        at: impl FnOnce() -> (&'r str, f64),
+    ) -> Result<f64> {
+        let veh = self.veh;
+        let crawl = CRAWL_MPS;
+        let vq = v0.max(crawl);
+        let f_res = veh.mass_kg * G * (self.rrc * ca + sa) + self.k_air * vq * vq;
+        let a_trac = (self.margin * self.traction_at.at(vq) - f_res) / veh.effective_mass_kg;
+        let a_lim = self.acc_at.at(v0).min(a_trac);
+        let mut v1sq = v0 * v0 + 2.0 * a_lim * self.ds;
+        if v1sq < crawl * crawl && a_lim < 0.0 {
+            // Too steep even at crawl speed in the lowest gear.
+            let f0 = self.margin * veh.max_traction_n.at(crawl);
+            let need = veh.mass_kg * G * (self.rrc * ca + sa);
+            if f0 < need {
+                let (road, s) = at();
+                return Err(Error::invalid(
+                    format!("road {road}"),
+                    format!(
+                        "the truck cannot climb the grade at {:.0} m ({:.1} %): needs {:.0} N, the engine gives {:.0} N in first gear",
+                        s,
+                        sa / ca * 100.0,
+                        need,
+                        f0
+                    ),
+                ));
+            }
+            v1sq = crawl * crawl;
+        }
+        Ok(v1sq.max(0.0).sqrt())
+    }
 }
 
 /// [`Curve::at`] for a run of nearby queries: the segment search starts from the previous
@@ -447,6 +581,10 @@ struct FineGrid {
     v_target: Vec<f64>,
     /// Cell sin(grade angle) [-].
     sin_a: Vec<f64>,
+    /// Cell cos(grade angle) [-].
+    cos_a: Vec<f64>,
+    /// Cell driven by the coasting dynamics.
+    coast: Vec<bool>,
     /// Cell curvature [1/m].
     curv: Vec<f64>,
     /// Stop duration at each node [s].
@@ -462,36 +600,57 @@ fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64)
         v_node,
         v_target,
         sin_a,
+        cos_a,
+        coast,
         curv,
         stop_s,
         altitude_change_m,
     } = fine;
     let n_fine = v_target.len();
-    // Merge runs of cruise cells (same speed at both ends, no stop inside) up to
-    // `max_merged_step_m`: the altitude change (Σ sin α·ds) and the mean square curvature are
-    // kept exactly; fine cells stay wherever the speed changes.
+    // Merge runs of cruise cells (same speed at both ends, no stop inside, same coasting flag)
+    // up to `max_merged_step_m`: the grade and rolling work (Σ sin α·ds, Σ cos α·ds) and the
+    // mean square curvature are kept exactly; fine cells stay wherever the speed changes.
     let max_cells = ((max_merged_step_m / ds).round() as usize).max(1);
     let mut nodes = vec![v_node[0]];
     let mut stops = vec![stop_s[0]];
-    let (mut ds_c, mut sin_c, mut cos_c, mut curv_c, mut vt_c) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut ds_c, mut sin_c, mut cos_c, mut curv_c, mut vt_c, mut coast_c) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     let mut i = 0;
     while i < n_fine {
         let cruise =
             |k: usize| v_node[k] > 0.0 && v_node[k] == v_node[k + 1] && stop_s[k + 1] == 0.0;
         let mut j = i + 1;
         if cruise(i) {
-            while j < n_fine && j - i < max_cells && cruise(j) && v_node[j] == v_node[i] {
+            while j < n_fine
+                && j - i < max_cells
+                && cruise(j)
+                && v_node[j] == v_node[i]
+                && coast[j] == coast[i]
+            {
                 j += 1;
             }
         }
         let len = (j - i) as f64 * ds;
-        let rise: f64 = sin_a[i..j].iter().sum::<f64>() * ds;
-        let sa = (rise / len).clamp(-0.99, 0.99);
+        let (sa, ca) = if j == i + 1 {
+            (sin_a[i], cos_a[i])
+        } else {
+            let cells = (j - i) as f64;
+            (
+                sin_a[i..j].iter().sum::<f64>() / cells,
+                cos_a[i..j].iter().sum::<f64>() / cells,
+            )
+        };
         let k2: f64 = curv[i..j].iter().map(|k| k * k).sum::<f64>() * ds / len;
         ds_c.push(len);
         sin_c.push(sa);
-        cos_c.push((1.0 - sa * sa).sqrt());
+        cos_c.push(ca);
+        coast_c.push(coast[i]);
         curv_c.push(k2.sqrt());
         vt_c.push(v_target[i..j].iter().cloned().fold(f64::INFINITY, f64::min));
         nodes.push(v_node[j]);
@@ -542,6 +701,7 @@ fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64)
         dt_s: dt,
         sin_a: sin_c,
         cos_a: cos_c,
+        coast: coast_c,
         curvature_per_m: curv_c,
         v_target_mps: vt_c,
         stop_s: stops,
@@ -578,6 +738,7 @@ mod tests {
             cd_a_m2: 5.5,
             air_density_kg_m3: 1.188,
             max_traction_n: Curve::new("t", vec![0.0, 5.0, 25.0], vec![80e3, 60e3, 12e3]).unwrap(),
+            coast_drag_n: Curve::new("c", vec![0.0], vec![900.0]).unwrap(),
         }
     }
     fn run(r: &RoadProfile, height_scale: f64) -> Result<Cycle> {

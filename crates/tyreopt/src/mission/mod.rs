@@ -3,6 +3,7 @@
 
 pub mod driver;
 pub mod economics;
+pub mod lookahead;
 pub mod road;
 
 use crate::error::{Error, Result, check_positive, check_range};
@@ -10,7 +11,7 @@ use crate::truck::LoadType;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use driver::{AccelLimits, Cycle, DriverSettings};
+pub use driver::{AccelLimits, Cycle, DriverModel, DriverSettings};
 pub use economics::Economics;
 pub use road::RoadProfile;
 

@@ -59,6 +59,13 @@ pub fn compile(truck: &Truck, mission: &Mission) -> Result<Compiled> {
         cd_a_m2: truck.cd_a_m2,
         air_density_kg_m3: mission.air_density_kg_m3,
         max_traction_n: tables.max_traction.clone(),
+        coast_drag_n: crate::mission::lookahead::coast_drag_curve(
+            &tables.driveline.engine,
+            &tables.driveline.total_ratio,
+            &tables.driveline.efficiency,
+            tables.driveline.aux_w,
+            radius_m,
+        )?,
     };
     let cycle = crate::mission::driver::compile(
         mission.road(),
