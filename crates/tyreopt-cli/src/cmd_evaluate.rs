@@ -19,7 +19,8 @@ pub struct EvaluateArgs {
     pub trace: Option<PathBuf>,
     /// A VECTO declaration job (`.vecto`, group 5 4x2 tractor): vehicle (all axles, RRC and
     /// Fz_ISO per axle, twin tyres), engine and gearbox from its files, VECTO's standard
-    /// semitrailer and trailer tyre, declaration auxiliaries and cross-wind CdA; LongHaul at
+    /// semitrailer and trailer tyre, declaration auxiliaries and cross-wind CdA, VECTO's driver
+    /// (look-ahead coasting; overspeed 5 km/h if the job's mode is Overspeed); LongHaul at
     /// --payload-kg (default the reference 19 300 kg) unless --road/--vdri names a cycle.
     #[arg(long, value_name = "FILE.vecto", conflicts_with_all = ["truck", "vehicle", "tyre", "mission"])]
     pub vecto_job: Option<PathBuf>,
@@ -40,7 +41,7 @@ fn vecto_job(a: &EvaluateArgs, job: &std::path::Path) -> Result<tyreopt::Report>
             .to_string(),
         None => "embedded:longhaul".into(),
     };
-    let mut mission = vecto_mission("LongHaul (VECTO)", &road, payload)?;
+    let mut mission = vecto_job_mission("LongHaul (VECTO)", &road, payload, job)?;
     if let Some(s) = sa.step_m {
         mission.driver.step_m = s;
     }

@@ -975,6 +975,8 @@ pub struct JobSpec {
     pub engine_only: bool,
     /// `Aux[]`: (ID, technologies).
     pub aux: Vec<(String, Vec<String>)>,
+    /// `OverSpeedEcoRoll.Mode` (`Overspeed`, `EcoRoll` or `Off`), if given.
+    pub overspeed_mode: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -983,6 +985,12 @@ struct JobAux {
     id: String,
     #[serde(rename = "Technology", default)]
     technology: Vec<String>,
+}
+
+#[derive(Deserialize)]
+struct JobOverSpeed {
+    #[serde(rename = "Mode", default)]
+    mode: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -999,6 +1007,8 @@ struct JobBody {
     gearbox: Option<String>,
     #[serde(rename = "Aux", default)]
     aux: Vec<JobAux>,
+    #[serde(rename = "OverSpeedEcoRoll", default)]
+    overspeed: Option<JobOverSpeed>,
 }
 
 /// Parse a VECTO job file (`.vecto`, JSON). Errors: malformed JSON → [`Error::Parse`]; a
@@ -1022,6 +1032,7 @@ pub fn parse_vecto_job(bytes: &[u8], source_name: &str) -> Result<JobSpec> {
         declaration_mode: b.decl,
         engine_only: b.engine_only,
         aux: b.aux.into_iter().map(|a| (a.id, a.technology)).collect(),
+        overspeed_mode: b.overspeed.and_then(|o| o.mode),
     })
 }
 

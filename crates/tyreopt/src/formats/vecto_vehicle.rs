@@ -1060,6 +1060,37 @@ pub fn vecto_mission(name: &str, road: &str, payload_kg: f64) -> Result<MissionS
     Ok(m)
 }
 
+/// The mission for a VECTO job (`.vecto`): [`vecto_mission`] with VECTO's driver
+/// (`model = "vecto"`: look-ahead coasting), and overspeed on descents when the job's
+/// `OverSpeedEcoRoll.Mode` is `Overspeed`. The overspeed is 5 km/h, the declaration value of
+/// the early VECTO 3.x build the shipped Class 5 `.vsum` was made with; VECTO from about 3.2
+/// on uses 2.5 km/h (in declaration mode the job's own `OverSpeed` number is not used).
+pub fn vecto_job_mission(
+    name: &str,
+    road: &str,
+    payload_kg: f64,
+    job_path: &Path,
+) -> Result<MissionSpec> {
+    let job = read_vecto_job_file(job_path)?;
+    let mut m = vecto_mission(name, road, payload_kg)?;
+    m.driver.model = crate::mission::DriverModel::Vecto;
+    let overspeed = job
+        .overspeed_mode
+        .as_deref()
+        .is_some_and(|s| s.trim().eq_ignore_ascii_case("overspeed"));
+    m.driver.overspeed_kmh = if overspeed {
+        VECTO_EARLY_3X_OVERSPEED_KMH
+    } else {
+        0.0
+    };
+    m.validate()?;
+    Ok(m)
+}
+
+/// Overspeed \[km/h\] of VECTO's early 3.x declaration data (`OverSpeedEcoRoll.OverSpeed`;
+/// 2.5 km/h from about VECTO 3.2 on).
+pub const VECTO_EARLY_3X_OVERSPEED_KMH: f64 = 5.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;
