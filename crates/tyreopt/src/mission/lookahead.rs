@@ -147,7 +147,7 @@ pub fn coast_drag_curve(
 pub(super) struct Grid<'a> {
     /// Cell length \[m\].
     pub ds: f64,
-    /// Per cell: sin and cos of the road angle [-].
+    /// Per cell: sin of the road angle [-].
     pub sin_a: &'a [f64],
     /// Per cell: cos of the road angle [-].
     pub cos_a: &'a [f64],
