@@ -18,7 +18,8 @@ pub struct EvaluateArgs {
     pub trace: Option<PathBuf>,
     /// A VECTO declaration job (`.vecto`, group 5 4x2 tractor): vehicle (all axles, RRC and
     /// Fz_ISO per axle, twin tyres), engine and gearbox from its files, VECTO's standard
-    /// semitrailer and trailer tyre, declaration auxiliaries and cross-wind CdA; LongHaul at
+    /// semitrailer and trailer tyre, declaration auxiliaries and cross-wind CdA, VECTO's driver
+    /// (look-ahead coasting; overspeed 5 km/h if the job's mode is Overspeed); LongHaul at
     /// --payload-kg (default the reference 19 300 kg) unless --road/--vdri names a cycle.
     #[arg(long, value_name = "FILE.vecto", conflicts_with_all = ["truck", "vehicle", "tyre", "mission"])]
     pub vecto_job: Option<PathBuf>,
@@ -46,12 +47,15 @@ fn vecto_job(a: &EvaluateArgs, job: &std::path::Path) -> Result<tyreopt::Report>
             .to_string(),
         None => "embedded:longhaul".into(),
     };
-    let run = vecto_run(
+    let mut run = vecto_run(
         road,
         sa.step_m,
         a.vecto_files.as_deref(),
         a.vecto_efficiencies,
     )?;
+    if let Some(m) = sa.rrc_model {
+        run.rrc_model = m;
+    }
     let res = tyreopt::study::vecto::run(job, payload, &run)?;
     if !res.vehicle.loss_maps_missing.is_empty() {
         eprintln!(
@@ -83,6 +87,7 @@ pub fn vecto_run(
         vehicle,
         step_m,
         fuel_density_kg_per_l: None,
+        rrc_model: tyreopt::tyre::RrcChoice::Declared,
     })
 }
 

@@ -29,6 +29,7 @@ fn vecto_run(loss_model: VectoLossModel) -> VectoRun {
         vehicle,
         step_m: None,
         fuel_density_kg_per_l: None,
+        rrc_model: tyreopt::tyre::RrcChoice::Declared,
     }
 }
 

@@ -14,7 +14,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::formats::vecto_vehicle::{
     CROSSWIND_TRACTOR_SEMITRAILER, CrossWind, VectoVehicle, VectoVehicleOptions,
-    cycle_weighted_crosswind_cda_m2, load_vecto_job_with, vecto_mission,
+    cycle_weighted_crosswind_cda_m2, load_vecto_job_with, vecto_job_mission,
 };
 use crate::formats::vsum::VsumRow;
 use crate::report::Report;
@@ -32,6 +32,8 @@ pub struct VectoRun {
     pub step_m: Option<f64>,
     /// Fuel density for litres [kg/L] (`None`: the mission default).
     pub fuel_density_kg_per_l: Option<f64>,
+    /// RRC model (VECTO's own data: `declared`).
+    pub rrc_model: crate::tyre::RrcChoice,
 }
 
 /// One job at one payload: the vehicle as read, and the report.
@@ -41,13 +43,14 @@ pub struct VectoResult {
     pub vehicle: VectoVehicle,
     /// The cycle-weighted cross-wind CdA used \[m²\].
     pub crosswind_cd_a_m2: f64,
-    /// The evaluation (VECTO's own tyres, declared RRC).
+    /// The evaluation (VECTO's own tyres).
     pub report: Report,
 }
 
 /// Run `job` at `payload_kg` \[kg\].
 pub fn run(job: &Path, payload_kg: f64, r: &VectoRun) -> Result<VectoResult> {
-    let mut mission = vecto_mission("VECTO cycle", &r.road, payload_kg)?;
+    // VECTO's driver (look-ahead coasting, overspeed as the job says)
+    let mut mission = vecto_job_mission("VECTO cycle", &r.road, payload_kg, job)?;
     if let Some(s) = r.step_m {
         mission.driver.step_m = s;
     }
@@ -55,7 +58,7 @@ pub fn run(job: &Path, payload_kg: f64, r: &VectoRun) -> Result<VectoResult> {
         mission.economics.fuel_density_kg_per_l = d;
     }
     let options = crate::Options {
-        rrc_model: crate::tyre::RrcChoice::Declared,
+        rrc_model: r.rrc_model,
         ..crate::Options::default()
     };
     let compile = |v: &VectoVehicle| -> Result<(crate::Inputs, crate::Compiled)> {
