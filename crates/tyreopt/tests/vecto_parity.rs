@@ -45,9 +45,11 @@ fn term(r: &CheckRow, name: &str) -> (f64, f64, f64) {
     (t.tyreopt, t.vecto, t.rel)
 }
 
-/// Every term at the three payloads, printed; bounds are what holds today (the note of issue 12
-/// gives the table): E_air 0.5 %, E_roll 1 %, gearbox + axle + retarder 5 %, retarder 5 %,
-/// time 1 %, fuel 4 %, E_brake + engine drag 15 %, E_air 0.6 %.
+/// Every term at the three payloads, printed, against issue 12's bounds: fuel (g/km, FC-Final)
+/// within 2 %; E_air, E_roll, E_grad, gearbox + axle + retarder losses, the retarder alone and
+/// the total time within 5 %; E_brake + engine drag within 7 % (5 % is the goal: VECTO's
+/// E_clutch_neg is taken at the clutch, after the auxiliaries, which the motored engine also
+/// drives, so it is larger than tyreopt's engine drag by the auxiliaries' energy while motored).
 #[test]
 fn class5_longhaul_term_by_term() {
     let rows = rows(VectoLossModel::Maps);
@@ -65,16 +67,14 @@ fn class5_longhaul_term_by_term() {
             );
         }
         for (name, tol) in [
-            // 0.6 %: the driver plans climbs with the maps' cruise-point efficiencies, so at
-            // full load it climbs a little slower than with the older maps of
-            // tests/vecto_validation.rs (0.5 % there)
-            ("e_air_kwh", 0.006),
-            ("e_roll_kwh", 0.01),
+            ("fuel_g_per_km", 0.02),
+            ("e_air_kwh", 0.05),
+            ("e_roll_kwh", 0.05),
+            ("e_grad_kwh", 0.05),
             ("e_gbx_axl_ret_loss_kwh", 0.05),
             ("e_ret_loss_kwh", 0.05),
-            ("time_s", 0.01),
-            ("fuel_g_per_km", 0.04),
-            ("e_brake_plus_engine_drag_kwh", 0.15),
+            ("time_s", 0.05),
+            ("e_brake_plus_engine_drag_kwh", 0.07),
         ] {
             let (a, b, rel) = term(r, name);
             assert!(rel.abs() < tol, "{} kg {name}: {a} vs {b}", r.loading_kg);
