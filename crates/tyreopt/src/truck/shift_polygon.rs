@@ -1001,6 +1001,21 @@ impl AmtShifter {
         to
     }
 
+    /// A new start in `gear` at `t_s` \[s\]: timers cleared, an `Init` event recorded.
+    fn restart(&mut self, t_s: f64, gear: usize) -> usize {
+        self.last_shift_s = f64::NEG_INFINITY;
+        self.last_upshift_s = f64::NEG_INFINITY;
+        self.last_downshift_s = f64::NEG_INFINITY;
+        self.gear = gear;
+        self.last_event = Some(ShiftEvent {
+            t_s,
+            from: gear,
+            to: gear,
+            reason: ShiftReason::Init,
+        });
+        gear
+    }
+
     /// Gear for a standing start (VECTO `InitStartGear`). `op(g)` must describe the start: the
     /// vehicle at `start_speed_mps` accelerating at `start_acceleration_mps2`. The highest start
     /// gear is the highest whose input speed exceeds the clutch-closing speed; from there down to
@@ -1028,17 +1043,7 @@ impl AmtShifter {
                 break;
             }
         }
-        self.last_shift_s = f64::NEG_INFINITY;
-        self.last_upshift_s = f64::NEG_INFINITY;
-        self.last_downshift_s = f64::NEG_INFINITY;
-        self.gear = chosen;
-        self.last_event = Some(ShiftEvent {
-            t_s,
-            from: chosen,
-            to: chosen,
-            reason: ShiftReason::Init,
-        });
-        chosen
+        self.restart(t_s, chosen)
     }
 
     /// Gear for a run that starts while moving (VECTO `InitGear`): from the top gear down to the
@@ -1065,17 +1070,7 @@ impl AmtShifter {
                 break;
             }
         }
-        self.last_shift_s = f64::NEG_INFINITY;
-        self.last_upshift_s = f64::NEG_INFINITY;
-        self.last_downshift_s = f64::NEG_INFINITY;
-        self.gear = chosen;
-        self.last_event = Some(ShiftEvent {
-            t_s,
-            from: chosen,
-            to: chosen,
-            reason: ShiftReason::Init,
-        });
-        chosen
+        self.restart(t_s, chosen)
     }
 
     /// The input speed \[rpm\] at or above which `gear` must shift up: min(n95h, its maximum
