@@ -682,6 +682,8 @@ struct OptJson<'a> {
     report: &'a Report,
     /// The design rounded to an ETRTO size, a 25 kPa pressure step and a 0.5 mm tread step.
     buildable: Option<&'a opt_study::Buildable>,
+    /// The positions the design runs at: every position of the vehicle (the CLI's default).
+    positions: Vec<&'static str>,
 }
 
 /// One point of the cost–fuel front: the CLI's `optimize --pareto --format json` row, and the
@@ -776,6 +778,11 @@ fn optimize(
             saving_per_100km: saving,
             report: &opt.report,
             buildable: opt.buildable.as_ref(),
+            positions: if c.truck().semitrailer.is_some() {
+                vec!["steer", "drive", "trailer"]
+            } else {
+                vec!["steer", "drive"]
+            },
         })
     })
 }

@@ -319,7 +319,7 @@ def test_report_identities():
     of the numbers against each other, not against the code that made them."""
     df = tyreopt.compare(step_m=100)
     sinks = ["roll_steer", "roll_drive", "roll_trailer", "air", "grade", "inertia", "brake",
-             "driveline_loss", "aux"]
+             "engine_drag", "driveline_loss", "retarder", "aux"]
     truck = tyreopt.default_truck()
     for _, r in df.iterrows():
         e = sum(r[f"energy_kwh.{k}"] for k in sinks)
@@ -425,7 +425,8 @@ def test_tractor_semitrailer_equals_cli(tmp_path):
     assert d["energy_kwh.roll_trailer"] > 0
     assert d["energy_kwh.engine_positive"] == pytest.approx(sum(
         d[f"energy_kwh.{k}"] for k in ("roll_steer", "roll_drive", "roll_trailer", "air",
-                                       "grade", "inertia", "brake", "driveline_loss", "aux")),
+                                       "grade", "inertia", "brake", "engine_drag", "driveline_loss",
+                                       "retarder", "aux")),
         rel=1e-6)
     assert d["cost.tyre_per_100km"] == pytest.approx(
         d["cost.tyre_front_per_100km"] + d["cost.tyre_rear_per_100km"]

@@ -202,6 +202,9 @@ pub struct DriveResult {
     pub brake_j: f64,
     /// Absorbed by the motored engine \[J\].
     pub engine_drag_j: f64,
+    /// Of `aux_j`, the part while the engine is motored \[J\] (the wheels drive the
+    /// auxiliaries then; VECTO's `E_clutch_neg` includes it).
+    pub aux_motored_j: f64,
     /// Retarder idling drag \[J\].
     pub retarder_j: f64,
     /// Gearbox, final drive, clutch slip and drive-tyre slip losses \[J\].
@@ -476,7 +479,7 @@ fn simulate_quiet(
     let mut e_buf = [0.0f64; BLOCK];
     let (mut f_buf, mut p_buf, mut fr_buf) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
     let mut b_buf = [0.0f64; BLOCK];
-    let (mut engine_drag_j, mut retarder_j) = (0.0, 0.0);
+    let (mut engine_drag_j, mut retarder_j, mut aux_motored_j) = (0.0, 0.0, 0.0);
     let mut g_buf = [0usize; BLOCK];
     let mut start = 0;
     while start < n {
@@ -585,6 +588,7 @@ fn simulate_quiet(
             let pos = e_eng > 0.0;
             engine_positive_j += if pos { e_eng } else { 0.0 };
             engine_drag_j += if pos { 0.0 } else { -e_eng };
+            aux_motored_j += if pos { 0.0 } else { e_aux };
             fuel_g += fuel_rate * dt;
             drive_time_s += dt;
         }
@@ -602,6 +606,7 @@ fn simulate_quiet(
     out.inertia_j = inertia_j;
     out.brake_j = brake_j;
     out.engine_drag_j = engine_drag_j;
+    out.aux_motored_j = aux_motored_j;
     out.retarder_j = retarder_j;
     out.driveline_loss_j = driveline_loss_j;
     out.tyre_slip_j = tyre_slip_j;
@@ -860,6 +865,9 @@ fn simulate_general<R: Recorder>(
         };
         out.engine_positive_j += e_pos;
         out.engine_drag_j += e_drag;
+        if e_eng <= 0.0 {
+            out.aux_motored_j += e_aux;
+        }
         out.fuel_g += fuel_rate * dt;
         t += dt;
         out.drive_time_s += dt;

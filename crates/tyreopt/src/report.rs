@@ -52,6 +52,9 @@ pub struct EnergyKwh {
     pub tyre_slip: f64,
     /// Auxiliaries \[kWh\].
     pub aux: f64,
+    /// Of `aux`, the part while the engine is motored (then the wheels drive the auxiliaries;
+    /// VECTO's `E_clutch_neg` includes it) \[kWh\] (information).
+    pub aux_motored: f64,
     /// Positive engine work \[kWh\].
     pub engine_positive: f64,
 }

@@ -47,9 +47,9 @@ fn term(r: &CheckRow, name: &str) -> (f64, f64, f64) {
 
 /// Every term at the three payloads, printed, against issue 12's bounds: fuel (g/km, FC-Final)
 /// within 2 %; E_air, E_roll, E_grad, gearbox + axle + retarder losses, the retarder alone and
-/// the total time within 5 %; E_brake + engine drag within 7 % (5 % is the goal: VECTO's
-/// E_clutch_neg is taken at the clutch, after the auxiliaries, which the motored engine also
-/// drives, so it is larger than tyreopt's engine drag by the auxiliaries' energy while motored).
+/// the total time within 5 %; E_brake + engine drag at the clutch (VECTO's E_clutch_neg is
+/// taken after the auxiliaries, which the motored engine also drives: tyreopt's engine drag +
+/// `aux_motored`) within 5 %.
 #[test]
 fn class5_longhaul_term_by_term() {
     let rows = rows(VectoLossModel::Maps);
@@ -74,7 +74,7 @@ fn class5_longhaul_term_by_term() {
             ("e_gbx_axl_ret_loss_kwh", 0.05),
             ("e_ret_loss_kwh", 0.05),
             ("time_s", 0.05),
-            ("e_brake_plus_engine_drag_kwh", 0.07),
+            ("e_brake_plus_engine_drag_kwh", 0.05),
         ] {
             let (a, b, rel) = term(r, name);
             assert!(rel.abs() < tol, "{} kg {name}: {a} vs {b}", r.loading_kg);

@@ -141,6 +141,7 @@ impl PreparedFitment<'_> {
                 retarder: j_to_kwh(d.retarder_j),
                 tyre_slip: j_to_kwh(d.tyre_slip_j),
                 aux: j_to_kwh(d.aux_j),
+                aux_motored: j_to_kwh(d.aux_motored_j),
                 engine_positive: j_to_kwh(d.engine_positive_j),
             },
             rrc: RrcSummary {

@@ -124,7 +124,8 @@ pub struct CheckRow {
 }
 
 /// The terms of `report` beside `row` (VECTO's definitions, docs/VECTO-PARITY.md §1):
-/// fuel, E_air, E_roll (all axles), E_grad, E_brake, E_brake + engine drag, gearbox + axle
+/// fuel, E_air, E_roll (all axles), E_grad, E_brake, E_brake + engine drag at the clutch
+/// (with the auxiliaries' energy while motored), gearbox + axle
 /// losses (tyreopt's driveline loss less the tyres' slip), retarder, their sum with the
 /// retarder, time, and the deceleration time share.
 pub fn terms(report: &Report, row: &VsumRow) -> (Vec<Term>, f64) {
@@ -158,9 +159,11 @@ pub fn terms(report: &Report, row: &VsumRow) -> (Vec<Term>, f64) {
         ),
         t("e_grad_kwh", e.grade, row.e_grad_kwh),
         t("e_brake_kwh", e.brake, row.e_brake_kwh),
+        // VECTO's E_clutch_neg is at the clutch: the motored engine's drag plus the auxiliaries
+        // it drives meanwhile
         t(
             "e_brake_plus_engine_drag_kwh",
-            e.brake + e.engine_drag,
+            e.brake + e.engine_drag + e.aux_motored,
             row.e_brake_kwh - row.e_clutch_neg_kwh,
         ),
         t("e_gbx_axl_loss_kwh", gbx_axl, row.e_gbx_axl_loss_kwh),
