@@ -22,6 +22,79 @@ pub struct ValidateArgs {
     /// Also write a self-contained HTML report (trends and figures), DIR/report.html.
     #[arg(long, value_name = "DIR")]
     pub html: Option<PathBuf>,
+    /// The VECTO reference data folder (the repository's data/vecto): the report then includes
+    /// `vecto-check` of the shipped VECTO vehicles against their `.vsum`; skipped (and said so)
+    /// when the folder is not there.
+    #[arg(long, value_name = "DIR", default_value = "data/vecto")]
+    pub vecto_data: PathBuf,
+}
+
+/// The shipped VECTO vehicles with a `.vsum`: (label, job, vsum, file overlay), relative to the
+/// VECTO data folder.
+const VECTO_VEHICLES: &[(&str, &str, &str, &str)] = &[(
+    "generic Class 5 tractor-semitrailer, LongHaul",
+    "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto",
+    "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vsum",
+    "class5-parity.toml",
+)];
+
+/// `vecto-check` of the shipped VECTO vehicles as a markdown section (and HTML tables).
+fn vecto_section(dir: &std::path::Path, page: Option<&mut crate::html::Page>) -> Result<String> {
+    use std::fmt::Write as _;
+    let mut md =
+        String::from("\n## VECTO parity (`tyreopt vecto-check`, docs/VECTO-PARITY.md)\n\n");
+    if !dir.join(VECTO_VEHICLES[0].1).is_file() {
+        let _ = writeln!(
+            md,
+            "Skipped: no VECTO data at {} (give the repository's data/vecto with --vecto-data).",
+            dir.display()
+        );
+        return Ok(md);
+    }
+    let mut tables = Vec::new();
+    for (label, job, vsum, files) in VECTO_VEHICLES {
+        let bytes = tyreopt::formats::load::read_bytes(&dir.join(vsum))?;
+        let rows = tyreopt::formats::vsum::parse_vsum(&bytes, vsum)?;
+        let run = crate::cmd_evaluate::vecto_run(
+            "embedded:longhaul".into(),
+            None,
+            Some(&dir.join(files)),
+            false,
+        )?;
+        let check = tyreopt::study::vecto::check(&dir.join(job), &rows, "LongHaul.vdri", &run)?;
+        let _ = writeln!(md, "### {label}\n");
+        let mut header = vec!["term".to_string()];
+        for r in &check {
+            header.push(format!("{:.0} kg: tyreopt / VECTO (gap)", r.loading_kg));
+        }
+        let _ = writeln!(md, "| {} |", header.join(" | "));
+        let _ = writeln!(md, "|{}", "---|".repeat(header.len()));
+        let mut html_rows = Vec::new();
+        for (k, t) in check[0].terms.iter().enumerate() {
+            let mut cells = vec![t.term.to_string()];
+            for r in &check {
+                let x = &r.terms[k];
+                cells.push(format!(
+                    "{:.3} / {:.3} ({:+.1} %)",
+                    x.tyreopt,
+                    x.vecto,
+                    x.rel * 100.0
+                ));
+            }
+            let _ = writeln!(md, "| {} |", cells.join(" | "));
+            html_rows.push((cells, false));
+        }
+        md.push('\n');
+        tables.push((label.to_string(), header, html_rows));
+    }
+    if let Some(page) = page {
+        page.h2("VECTO parity");
+        for (label, header, rows) in &tables {
+            page.h2(label);
+            page.table(header, rows);
+        }
+    }
+    Ok(md)
 }
 
 pub fn run(a: &ValidateArgs) -> Result<()> {
@@ -108,7 +181,15 @@ pub fn run(a: &ValidateArgs) -> Result<()> {
             }
         }
     }
-    let md = validate::report_markdown(&v, &trends);
+    let mut md = validate::report_markdown(&v, &trends);
+    md.push_str(&vecto_section(
+        &a.vecto_data,
+        if a.html.is_some() {
+            Some(&mut page)
+        } else {
+            None
+        },
+    )?);
     output::write_atomic(&out.join("report.md"), md.as_bytes())?;
     set.commit()?;
     if let Some(dir) = &a.html {

@@ -272,11 +272,25 @@ fn validate_writes_report_and_all_figures() {
         "200",
         "--points",
         "3",
+        "--vecto-data",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/vecto"),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stdout).contains("trends agree"));
     let md = std::fs::read_to_string(t.path().join("report.md")).unwrap();
     assert!(md.contains("| trend | source | thesis | ours | agrees |"));
+    // The VECTO parity section: the Class 5's fuel row at its three payloads, each gap under 2 %.
+    let fuel = md
+        .lines()
+        .find(|l| l.starts_with("| fuel_g_per_km |"))
+        .unwrap_or_else(|| panic!("no VECTO parity fuel row:\n{md}"));
+    let gaps: Vec<f64> = fuel
+        .split('(')
+        .skip(1)
+        .map(|c| c.split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(gaps.len(), 3, "{fuel}");
+    assert!(gaps.iter().all(|g: &f64| g.abs() < 2.0), "{fuel}");
     for n in 13..=22 {
         let (w, h) = png_size(&t.path().join(format!("fig{n}.png")));
         assert!(w >= 900 && h >= 640, "fig{n}: {w}x{h}");
