@@ -76,6 +76,44 @@ pub const GROUP5_MAX_TOTAL_MASS_KG: f64 = 40_000.0;
 /// *input* (fixed by regulation per technology), not a simulated output.
 pub const CLASS5_LONGHAUL_AUX_KW: f64 = 4.444;
 
+/// Group 2 (rigid 4x2, 10–12 t) LongHaul body mass \[kg\]: standard body B2 (VECTO 3.x
+/// `Body_Trailers_Weights.csv`; also `Mass Extra - Long haul` 1900 in the local 3.0.1
+/// `SegmentTable.csv`).
+pub const GROUP2_BODY_MASS_KG: f64 = 1_900.0;
+/// Group 2 LongHaul standard trailer T1 curb mass \[kg\] (VECTO 3.x `Body_Trailers_Weights.csv`:
+/// T1 3 400 kg, 10 500 kg gross, ΔCdA 1.3 m², 2 axles). The local 3.0.1 table has group 2 on
+/// LongHaul solo, but `Class2_RigidTruck_DECL.vsum` was made by a later 3.x whose segment table
+/// gives group 2 a T1 trailer on LongHaul: its LongHaul vehicle mass is 9 970 = 4 670 + 1 900 +
+/// 3 400 kg and its full load 12 520 = (11 990 − 6 570) + (10 500 − 3 400) kg.
+pub const GROUP2_TRAILER_MASS_KG: f64 = 3_400.0;
+/// Gross mass of the T1 trailer \[kg\] (`Body_Trailers_Weights.csv`).
+pub const GROUP2_TRAILER_GROSS_KG: f64 = 10_500.0;
+/// T1's drag-area increment on LongHaul \[m²\] (`Body_Trailers_Weights.csv`, "delta CdxA for
+/// trailer operation in long haul"), added to the declared CdA before the cross-wind correction.
+pub const GROUP2_TRAILER_DELTA_CDA_M2: f64 = 1.3;
+/// Group 2 LongHaul axle-load shares of the combination (VECTO 3.x `SegmentTable.csv`: `Truck
+/// Axles - Long haul` 22.5/32.5, `Trailer Axles - Long haul` 45). The trailer's 45 % has no
+/// axle count, and the 3.x reader (a "p/n" field is n axles of p/n each) takes it as one axle of
+/// 2 single generic trailer tyres: that reproduces the vsum's E_roll of all three LongHaul rows to
+/// 0.05 %; 2 axles of 22.5 % would give +2.8 % (docs/VECTO-PARITY.md §3b).
+pub const GROUP2_LONGHAUL_AXLE_SHARES: AxleShares = AxleShares {
+    steer: 0.225,
+    drive: 0.325,
+    trailer: 0.45,
+};
+/// Trailer tyres of group 2 on LongHaul [-]: one axle of 2 single tyres (see
+/// [`GROUP2_LONGHAUL_AXLE_SHARES`]).
+pub const GROUP2_TRAILER_TYRES: u32 = 2;
+/// Mean auxiliary power of the generic Class 2 on LongHaul \[kW\]: the VECTO 3.x declaration
+/// powers of its technologies ([`CLASS2_GENERIC_AUX`]) for group 2 on LongHaul — fan 818 W
+/// (`Fan-Tech.csv`, crankshaft mounted, bimetallic visco clutch), steering pump 340 W × 0.95 +
+/// 30 W × 1 = 353 W (`SP-Table.csv` 340/30/0, `SP-Tech.csv` fixed displacement elec. controlled),
+/// HVAC 200 W (`HVAC-Table.csv`), pneumatics 600 W (`PS-Table.csv`, medium supply 1-stage + ESS +
+/// AMS), electrics 1 200 W ÷ η_alt 0.7 = 1 714 W (`ES-Tech.csv`, standard technology): 3.685 kW.
+/// Each equals `E_aux_X / time` of `Class2_RigidTruck_DECL.vsum` (0.818, 0.353, 0.200, 0.600,
+/// 1.715 kW; sum 3.686 kW). An input fixed by regulation, not a simulated output.
+pub const CLASS2_LONGHAUL_AUX_KW: f64 = 3.685;
+
 /// Constant gear efficiencies used when no loss map is available [-]: indirect 0.98, direct
 /// 0.99 (the values of `data/truck.toml`; docs/VECTO-NOTES.md §8: "~97–98 % per gear").
 pub const FALLBACK_INDIRECT_GEAR_EFFICIENCY: f64 = 0.98;
@@ -258,6 +296,22 @@ impl VectoVehicleOptions {
             per_gear_inertia: true,
             shift: crate::truck::ShiftStrategy::VectoAmt,
             file_overlay: Vec::new(),
+        }
+    }
+
+    /// Group 2 (rigid 4x2, 10–12 t) on LongHaul with the standard trailer T1, for a truck of
+    /// technically permitted mass `truck_max_kg` \[kg\] (the `.vveh`'s `MassMax`): body B2 +
+    /// trailer T1 (5 300 kg), maximum total `truck_max_kg` + 10 500 kg, shares 22.5/32.5/45, 2
+    /// trailer tyres, 3.685 kW auxiliaries; the rest as [`Self::group5_longhaul`]. The cross-wind
+    /// parameters and T1's ΔCdA are in [`VectoDeclaration`].
+    pub fn group2_longhaul(payload_kg: f64, truck_max_kg: f64) -> Self {
+        VectoVehicleOptions {
+            extra_mass_kg: GROUP2_BODY_MASS_KG + GROUP2_TRAILER_MASS_KG,
+            max_total_mass_kg: truck_max_kg + GROUP2_TRAILER_GROSS_KG,
+            axle_shares: GROUP2_LONGHAUL_AXLE_SHARES,
+            trailer_tyres: GROUP2_TRAILER_TYRES,
+            aux_power_kw: CLASS2_LONGHAUL_AUX_KW,
+            ..Self::group5_longhaul(payload_kg)
         }
     }
 
@@ -1092,6 +1146,66 @@ pub const CLASS5_GENERIC_AUX: [(&str, &str); 5] = [
     ("PS", "Medium Supply 2-stage + ESS + AMS"),
 ];
 
+/// The auxiliary technologies of tyreopt's job for the generic Class 2
+/// (`data/vecto/class2-parity/Class2_RigidTruck_DECL.vecto`; VECTO's own Class 2 job is not
+/// public): the technologies whose declaration powers are the vsum's per-auxiliary energies
+/// ([`CLASS2_LONGHAUL_AUX_KW`]).
+pub const CLASS2_GENERIC_AUX: [(&str, &str); 5] = [
+    (
+        "FAN",
+        "Crankshaft mounted - Bimetallic controlled visco clutch",
+    ),
+    ("STP", "Fixed displacement with elec. control"),
+    ("AC", "Default"),
+    ("ES", "Standard technology"),
+    ("PS", "Medium Supply 1-stage + ESS + AMS"),
+];
+
+/// What the declaration adds to a job beyond [`VectoVehicleOptions`]: the VECTO group, the
+/// cross-wind parameter set and the trailer's drag-area increment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VectoDeclaration {
+    /// VECTO group (2: rigid 4x2 10–12 t; 5: tractor 4x2 above 16 t).
+    pub group: u32,
+    /// Technically permitted mass of the truck \[kg\] (`.vveh` `MassMax`).
+    pub truck_max_kg: f64,
+    /// Cross-wind parameters (VECTO 3.x picks them by vehicle category: group 5
+    /// `TractorSemitrailer`, group 2 `RigidSolo` even with the trailer; the later segment
+    /// table's `RigidTrailer` gives +17 % E_air on the Class 2 vsum).
+    pub crosswind: CrossWindParams,
+    /// Drag-area increment of the standard trailer \[m²\] (group 5 ST1: 0, the declared CdA is
+    /// the combination's; group 2 T1: 1.3).
+    pub delta_cd_a_m2: f64,
+}
+
+impl VectoDeclaration {
+    /// `opts` with this group's declaration values: unchanged for group 5 (whose values are
+    /// [`VectoVehicleOptions::group5_longhaul`]'s, the caller's to change); for group 2 the
+    /// mass, shares, trailer tyres and auxiliaries of [`VectoVehicleOptions::group2_longhaul`],
+    /// the other options (loss model, overlay, shift, payload, ...) kept.
+    pub fn options(&self, opts: &VectoVehicleOptions) -> VectoVehicleOptions {
+        if self.group != 2 {
+            return opts.clone();
+        }
+        let g = VectoVehicleOptions::group2_longhaul(opts.payload_kg, self.truck_max_kg);
+        VectoVehicleOptions {
+            extra_mass_kg: g.extra_mass_kg,
+            max_total_mass_kg: g.max_total_mass_kg,
+            axle_shares: g.axle_shares,
+            trailer_tyres: g.trailer_tyres,
+            aux_power_kw: g.aux_power_kw,
+            ..opts.clone()
+        }
+    }
+}
+
+/// The declaration data of a job (`.vecto`): its group (from the vehicle it names, checked as
+/// [`load_vecto_job_with`] does), cross-wind set and trailer ΔCdA.
+pub fn vecto_job_declaration(job_path: &Path) -> Result<VectoDeclaration> {
+    let (_, _, _, d) = vecto_job_files(job_path)?;
+    Ok(d)
+}
+
 /// Load a VECTO declaration job (`.vecto`) for group 5 (4x2 tractor above 16 t) on LongHaul at
 /// `payload_kg`: the vehicle, engine and gearbox files it names (next to the job), VECTO's
 /// standard semitrailer and trailer tyre, the segment table's axle shares, and the auxiliary
@@ -1117,13 +1231,14 @@ pub fn load_vecto_job(
 /// [`load_vecto_job`] with every vehicle option given (the payload and cross-wind included;
 /// the checks of the job and vehicle are the same).
 pub fn load_vecto_job_with(job_path: &Path, opts: &VectoVehicleOptions) -> Result<VectoVehicle> {
-    let (vveh, vgbx, veng) = vecto_job_files(job_path)?;
+    let (vveh, vgbx, veng, _) = vecto_job_files(job_path)?;
     load_vecto_vehicle(&vveh, &vgbx, &veng, opts)
 }
 
-/// The vehicle, gearbox and engine files of a declaration job, after checking what tyreopt
-/// supports (group 5 tractor, the generic auxiliaries).
-fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf)> {
+/// The vehicle, gearbox and engine files of a declaration job and its declaration data, after
+/// checking what tyreopt supports (a group 5 tractor or a group 2 rigid, each with its generic
+/// auxiliaries).
+fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, VectoDeclaration)> {
     let job = read_vecto_job_file(job_path)?;
     let name = job_path.display().to_string();
     if !job.declaration_mode {
@@ -1138,24 +1253,6 @@ fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf)> {
             "an engine-only job has no vehicle to drive",
         ));
     }
-    for (i, (id, tech)) in job.aux.iter().enumerate() {
-        let known = CLASS5_GENERIC_AUX
-            .iter()
-            .any(|(k, t)| k == id && tech.len() == 1 && tech[0] == *t);
-        if !known {
-            return Err(Error::invalid(
-                format!("{name}: Body.Aux[{i}].Technology"),
-                format!(
-                    "tyreopt knows the declaration power of the generic Class 5's auxiliaries only ({}); got {id} {tech:?}",
-                    CLASS5_GENERIC_AUX
-                        .iter()
-                        .map(|(k, t)| format!("{k}: {t}"))
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                ),
-            ));
-        }
-    }
     let vveh = must_exist(
         resolve(job_path, &job.vehicle_file),
         job_path,
@@ -1169,16 +1266,25 @@ fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf)> {
     )?;
     let veh = read_vveh_file(&vveh)?;
     let vname = vveh.display().to_string();
-    if !veh.vehicle_category.eq_ignore_ascii_case("Tractor") {
-        return Err(Error::invalid(
-            format!("{vname}: Body.VehCat"),
-            format!(
-                "tyreopt reads VECTO group 5 (a 4x2 tractor above 16 t), got {:?}",
-                veh.vehicle_category
-            ),
-        ));
-    }
-    if veh.max_mass_kg <= 16_000.0 {
+    let tractor = veh.vehicle_category.eq_ignore_ascii_case("Tractor");
+    let rigid = veh.vehicle_category.eq_ignore_ascii_case("RigidTruck");
+    let decl = if tractor && veh.max_mass_kg > 16_000.0 {
+        VectoDeclaration {
+            group: 5,
+            truck_max_kg: veh.max_mass_kg,
+            crosswind: CROSSWIND_TRACTOR_SEMITRAILER,
+            delta_cd_a_m2: 0.0,
+        }
+    } else if rigid && veh.max_mass_kg > 10_000.0 && veh.max_mass_kg <= 12_000.0 {
+        VectoDeclaration {
+            group: 2,
+            truck_max_kg: veh.max_mass_kg,
+            // VECTO 3.x `DeclarationData.AirDrag.Lookup(VehicleCategory)`: RigidTruck → RigidSolo
+            // (later releases take RigidTrailer when a trailer is attached)
+            crosswind: CROSSWIND_RIGID_SOLO,
+            delta_cd_a_m2: GROUP2_TRAILER_DELTA_CDA_M2,
+        }
+    } else if tractor {
         return Err(Error::invalid(
             format!("{vname}: Body.MassMax"),
             format!(
@@ -1186,8 +1292,48 @@ fn vecto_job_files(job_path: &Path) -> Result<(PathBuf, PathBuf, PathBuf)> {
                 veh.max_mass_kg
             ),
         ));
+    } else if rigid {
+        return Err(Error::invalid(
+            format!("{vname}: Body.MassMax"),
+            format!(
+                "tyreopt reads rigid trucks of group 2 (4x2, above 10 t up to 12 t) only, got {} kg",
+                veh.max_mass_kg
+            ),
+        ));
+    } else {
+        return Err(Error::invalid(
+            format!("{vname}: Body.VehCat"),
+            format!(
+                "tyreopt reads VECTO group 5 (a 4x2 tractor above 16 t) and group 2 (a 4x2 rigid truck of 10–12 t), got {:?}",
+                veh.vehicle_category
+            ),
+        ));
+    };
+    let generic: &[(&str, &str)] = if decl.group == 2 {
+        &CLASS2_GENERIC_AUX
+    } else {
+        &CLASS5_GENERIC_AUX
+    };
+    for (i, (id, tech)) in job.aux.iter().enumerate() {
+        let known = generic
+            .iter()
+            .any(|(k, t)| k == id && tech.len() == 1 && tech[0] == *t);
+        if !known {
+            return Err(Error::invalid(
+                format!("{name}: Body.Aux[{i}].Technology"),
+                format!(
+                    "tyreopt knows the declaration power of the generic Class {}'s auxiliaries only ({}); got {id} {tech:?}",
+                    decl.group,
+                    generic
+                        .iter()
+                        .map(|(k, t)| format!("{k}: {t}"))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                ),
+            ));
+        }
     }
-    Ok((vveh, vgbx, veng))
+    Ok((vveh, vgbx, veng, decl))
 }
 
 /// A mission for a VECTO run: `road` (e.g. `embedded:longhaul`) at `payload_kg` \[kg\] with

@@ -4,7 +4,8 @@
 //! A job is read with [`load_vecto_job_with`] (vehicle, engine, gearbox, loss maps,
 //! declaration trailer and auxiliaries), driven on a VECTO cycle at one payload, with VECTO's
 //! declaration cross-wind correction as one cycle-weighted CdA (a first compile with the
-//! declared CdA gives the speeds it is weighted over). [`check`] then puts each energy term
+//! declared CdA gives the speeds it is weighted over; the parameter set and the trailer's ΔCdA
+//! are the job's group's, [`vecto_job_declaration`]: group 5 tractor or group 2 rigid with T1). [`check`] then puts each energy term
 //! beside the `.vsum` row of the same payload.
 
 use std::path::Path;
@@ -13,8 +14,8 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::formats::vecto_vehicle::{
-    CROSSWIND_TRACTOR_SEMITRAILER, CrossWind, VectoVehicle, VectoVehicleOptions,
-    cycle_weighted_crosswind_cda_m2, load_vecto_job_with, vecto_job_mission,
+    CrossWind, VectoVehicle, VectoVehicleOptions, cycle_weighted_crosswind_cda_m2,
+    load_vecto_job_with, vecto_job_declaration, vecto_job_mission,
 };
 use crate::formats::vsum::VsumRow;
 use crate::report::Report;
@@ -72,17 +73,20 @@ pub fn run(job: &Path, payload_kg: f64, r: &VectoRun) -> Result<VectoResult> {
         let c = i.compile()?;
         Ok((i, c))
     };
+    // the group's declaration values (group 2: trailer T1, its shares and auxiliaries)
+    let decl = vecto_job_declaration(job)?;
+    let vehicle = decl.options(&r.vehicle);
     let opts = |crosswind| VectoVehicleOptions {
         payload_kg,
         crosswind,
-        ..r.vehicle.clone()
+        ..vehicle.clone()
     };
     let v0 = load_vecto_job_with(job, &opts(CrossWind::None))?;
     let (_, c0) = compile(&v0)?;
     let cda = cycle_weighted_crosswind_cda_m2(
         c0.cycle(),
-        v0.declared_cd_a_m2,
-        &CROSSWIND_TRACTOR_SEMITRAILER,
+        v0.declared_cd_a_m2 + decl.delta_cd_a_m2,
+        &decl.crosswind,
     )?;
     let v = load_vecto_job_with(job, &opts(CrossWind::Effective { cd_a_m2: cda }))?;
     let (i, c) = compile(&v)?;
