@@ -31,12 +31,20 @@ pub struct ValidateArgs {
 
 /// The shipped VECTO vehicles with a `.vsum`: (label, job, vsum, file overlay), relative to the
 /// VECTO data folder.
-const VECTO_VEHICLES: &[(&str, &str, &str, &str)] = &[(
-    "generic Class 5 tractor-semitrailer, LongHaul",
-    "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto",
-    "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vsum",
-    "class5-parity.toml",
-)];
+const VECTO_VEHICLES: &[(&str, &str, &str, &str)] = &[
+    (
+        "generic Class 5 tractor-semitrailer, LongHaul",
+        "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto",
+        "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vsum",
+        "class5-parity.toml",
+    ),
+    (
+        "generic Class 2 rigid + trailer T1, LongHaul (five of six gear maps reconstructed)",
+        "class2-parity/Class2_RigidTruck_DECL.vecto",
+        "class2-rigid-4x2_vecto3.x/Class2_RigidTruck_DECL.vsum",
+        "class2-parity.toml",
+    ),
+];
 
 /// `vecto-check` of the shipped VECTO vehicles as a markdown section (and HTML tables).
 fn vecto_section(dir: &std::path::Path, page: Option<&mut crate::html::Page>) -> Result<String> {

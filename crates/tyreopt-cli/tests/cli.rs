@@ -1073,6 +1073,23 @@ fn vecto_check_prints_terms_per_payload_and_refuses_a_bad_cycle() {
         assert!(rel.abs() < 0.01, "{rel}");
         assert!(r["loss_maps_missing"].as_array().unwrap().is_empty());
     }
+    // The Class 2 vsum also holds the Class 5 job's rows: only the job's own three are taken.
+    let v2 = ok_json(&[
+        "vecto-check",
+        &format!("{dir}/class2-parity/Class2_RigidTruck_DECL.vecto"),
+        &format!("{dir}/class2-rigid-4x2_vecto3.x/Class2_RigidTruck_DECL.vsum"),
+        "--vecto-files",
+        &format!("{dir}/class2-parity.toml"),
+        "--format",
+        "json",
+    ]);
+    let jobs: Vec<&str> = v2
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["job"].as_str().unwrap())
+        .collect();
+    assert_eq!(jobs, ["1-0", "1-1", "1-2"]);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyreopt"))
         .args(["vecto-check", &job, &vsum, "--cycle", "Urban"])
         .output()

@@ -10,6 +10,8 @@ use serde::Serialize;
 pub struct VsumRow {
     /// `Job [-]` (e.g. `3-1`).
     pub job: String,
+    /// `Input File [-]`: the job's file stem (e.g. `Class5_Tractor_DECL`; empty when absent).
+    pub input_file: String,
     /// `Cycle [-]` (e.g. `LongHaul.vdri`).
     pub cycle: String,
     /// `Mass [kg]`: vehicle mass without payload.
@@ -61,6 +63,7 @@ pub fn parse_vsum(bytes: &[u8], source_name: &str) -> Result<Vec<VsumRow>> {
     let c = |t: &Table, name: &str| t.require(&[name], name);
     let job = c(&t, "job")?;
     let cycle = c(&t, "cycle")?;
+    let input = t.find(&["input file"]);
     let status = t.find(&["status"]);
     let cols = [
         "mass",
@@ -116,6 +119,7 @@ pub fn parse_vsum(bytes: &[u8], source_name: &str) -> Result<Vec<VsumRow>> {
             .collect::<Result<_>>()?;
         rows.push(VsumRow {
             job: t.text(job),
+            input_file: input.map(|i| t.text(i)).unwrap_or_default(),
             cycle: t.text(cycle),
             mass_kg: v[0],
             loading_kg: v[1],

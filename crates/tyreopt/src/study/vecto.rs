@@ -182,19 +182,24 @@ pub fn terms(report: &Report, row: &VsumRow) -> (Vec<Term>, f64) {
     (v, corr)
 }
 
-/// Run `job` at each `.vsum` row of `cycle_file` (e.g. `LongHaul.vdri`) and compare.
-/// Errors: no row for that cycle.
+/// Run `job` at each `.vsum` row of `cycle_file` (e.g. `LongHaul.vdri`) whose `Input File`
+/// is the job's file stem, and compare. Errors: no such row.
 pub fn check(
     job: &Path,
     rows: &[VsumRow],
     cycle_file: &str,
     r: &VectoRun,
 ) -> Result<Vec<CheckRow>> {
-    let mine: Vec<&VsumRow> = rows.iter().filter(|x| x.cycle == cycle_file).collect();
+    // A vsum may hold several jobs: the rows of this one (by its file stem) on that cycle.
+    let stem = job.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    let mine: Vec<&VsumRow> = rows
+        .iter()
+        .filter(|x| x.cycle == cycle_file && (x.input_file.is_empty() || x.input_file == stem))
+        .collect();
     if mine.is_empty() {
         return Err(Error::invalid(
             "vsum",
-            format!("no successful row for cycle {cycle_file:?}"),
+            format!("no successful row of job {stem:?} on cycle {cycle_file:?}"),
         ));
     }
     mine.into_iter()
