@@ -4,8 +4,11 @@
 //! regressions.
 //!
 //! Keys (`--json`): `us_per_evaluate` (hot: prepare + drive + constraints + report of one
-//! fitment on a compiled mission), `ns_per_step`, `prepare_us` (the per-fitment preparation
-//! alone), `compile_ms` (compile with every input already in memory and the truck's tables
+//! fitment on a compiled mission), `ns_per_step` (`us_per_evaluate` per cell of the drive, all
+//! stages included), `drive_us` and `drive_ns_per_step` (the drive loop alone, in total and per
+//! cell), `prepare_us` (the per-fitment preparation alone, its surrogate RRC tables remembered
+//! from the previous call as in a hot evaluate), `prepare_uncached_us` (the same with the
+//! tables evaluated again: a tyre or load not seen before), `compile_ms` (compile with every input already in memory and the truck's tables
 //! built), `truck_tables_ms` (building the truck-only tables once), `cold_ms` (compile +
 //! prepare + evaluate of a new mission on an already loaded truck), `load_ms` (reading and
 //! validating the inputs, the RRC surrogate already fitted).
@@ -62,6 +65,23 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     let prep_s = time_it(budget, 10, || {
         c.prepare(&fit).map(|p| p.drive().effective_mass_kg)
     })?;
+    let prep_uncached_s = time_it(budget, 10, || {
+        c.forget_rrc_tables();
+        c.prepare(&fit).map(|p| p.drive().effective_mass_kg)
+    })?;
+    let p = c.prepare(&fit)?;
+    let drive_s = time_it(budget, 10, || {
+        Ok(tyreopt::drive::simulate(
+            c.cycle(),
+            c.vehicle(),
+            &c.tables().driveline,
+            c.tables().optimal.as_ref(),
+            c.tables().amt.as_ref(),
+            p.drive(),
+            &mut (),
+        )
+        .fuel_g)
+    })?;
     // cold: a new mission (another payload) on the loaded truck, compiled, prepared, evaluated
     let mut k = 0u32;
     let cold_s = time_it(budget, 3, || {
@@ -91,7 +111,10 @@ pub fn run(a: &BenchArgs) -> Result<()> {
         "ns_per_step": us * 1000.0 / steps as f64,
         "steps": steps,
         "step_m": c.cycle().base_step_m,
+        "drive_us": drive_s * 1e6,
+        "drive_ns_per_step": drive_s * 1e9 / steps as f64,
         "prepare_us": prep_s * 1e6,
+        "prepare_uncached_us": prep_uncached_s * 1e6,
         "compile_ms": compile_s * 1000.0,
         "truck_tables_ms": tables_s * 1000.0,
         "cold_ms": cold_s * 1000.0,
@@ -103,13 +126,16 @@ pub fn run(a: &BenchArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
-            "evaluate: {:.1} µs per evaluation ({:.0} evaluations/s, one thread), {:.1} ns per step, {} steps of {:.1} m; of which preparing the fitment {:.1} µs\ncompile {:.2} ms (inputs in memory); cold {:.2} ms (compile + prepare + evaluate of a new mission); truck tables {:.1} ms once per truck",
+            "evaluate: {:.1} µs per evaluation ({:.0} evaluations/s, one thread), {:.1} ns per step, {} steps of {:.1} m; the drive loop {:.1} µs ({:.1} ns per step); preparing the fitment {:.1} µs ({:.1} µs for a tyre or load not seen before)\ncompile {:.2} ms (inputs in memory); cold {:.2} ms (compile + prepare + evaluate of a new mission); truck tables {:.1} ms once per truck",
             us,
             n as f64 / el,
             us * 1000.0 / steps as f64,
             steps,
             c.cycle().base_step_m,
+            drive_s * 1e6,
+            drive_s * 1e9 / steps as f64,
             prep_s * 1e6,
+            prep_uncached_s * 1e6,
             compile_s * 1000.0,
             cold_s * 1000.0,
             tables_s * 1000.0,

@@ -28,6 +28,7 @@ pub struct Compiled {
     pub(super) launch_speed_rpm: f64,
     pub(super) launch_torque_nm: f64,
     pub(super) lateral_source: String,
+    pub(super) rrc_memo: super::rrc_memo::RrcMemo,
 }
 
 /// The frequency grid of the ride-comfort integral: the same for every mission, built once.
@@ -113,6 +114,7 @@ pub fn compile(truck: &Truck, mission: &Mission) -> Result<Compiled> {
         launch_speed_rpm,
         launch_torque_nm,
         lateral_source: super::report::lateral_source(mission),
+        rrc_memo: Default::default(),
     })
 }
 

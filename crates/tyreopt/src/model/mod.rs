@@ -19,6 +19,7 @@ pub mod feasibility;
 mod prepare;
 mod report;
 pub mod ride_params;
+mod rrc_memo;
 
 pub use calibrate::{Axle, WearCalibration};
 pub use check::AxleRrcCheck;

@@ -1,6 +1,7 @@
 //! Prepare a fitment once: per axle the RRC table over speed, the stiffnesses and the wear model.
 
 use super::compile::Compiled;
+use super::rrc_memo::RrcKey;
 use crate::drive::{AxleSpeedTable, AxleTyres, Prepared};
 use crate::error::{Error, Result};
 use crate::tyre::rating::ISO28580_C3_SPEED_KMH;
@@ -101,7 +102,9 @@ impl<'a> PreparedFitment<'a> {
 impl Compiled {
     /// Prepare `fitment` on this compiled (truck, mission): per axle the RRC table over the
     /// speeds the drive visits, slip, cornering and vertical stiffness at the axle's load, and the
-    /// wear model with its speed tables.
+    /// wear model with its speed tables. The surrogate RRC tables are remembered per (surrogate,
+    /// tyre RRC inputs, load), so preparing a tyre again at the same load skips the surrogate
+    /// (bit for bit the same tables).
     pub fn prepare<'a>(&'a self, fitment: &'a Fitment) -> Result<PreparedFitment<'a>> {
         let t = &self.truck;
         let loads = self.loads_with(fitment);
@@ -152,6 +155,13 @@ impl Compiled {
             rear,
             trailer,
         })
+    }
+
+    /// Forget the RRC tables this compiled mission remembers from earlier preparations (see
+    /// [`Compiled::prepare`]); the next preparation evaluates the surrogate again. Results do
+    /// not change either way: this is for timing the uncached preparation.
+    pub fn forget_rrc_tables(&self) {
+        self.rrc_memo.clear();
     }
 
     /// The static loads with `fitment`'s tyres: each tyre's mass difference to the truck's
@@ -282,6 +292,57 @@ impl Compiled {
     /// The RRC table over speed of `tyre` at per-tyre load `load` \[N\], the model actually used,
     /// the new-over-life-average RRC ratio, and whether the anchored model fell back.
     fn rrc_table(&self, tyre: &Tyre, load: f64) -> Result<(SpeedTable, RrcChoice, f64, bool)> {
+        let g = tyre.geometry();
+        let common = [
+            load,
+            tyre.pressure_kpa,
+            g.diameter_mm,
+            g.width_mm,
+            g.groove_mm,
+            g.new_groove_mm,
+        ];
+        let key = |surrogate: &std::sync::Arc<RrcSurrogate>, kind, policy, extra: [f64; 3]| {
+            let mut bits = [0u64; 9];
+            for (b, x) in bits.iter_mut().zip(common.iter().chain(extra.iter())) {
+                *b = x.to_bits();
+            }
+            RrcKey {
+                surrogate: surrogate.clone(),
+                kind,
+                policy,
+                bits,
+            }
+        };
+        match tyre.rrc() {
+            TyreRrc::Declared { .. } => self.rrc_table_computed(tyre, load),
+            TyreRrc::Surrogate { surrogate, policy } => self
+                .rrc_memo
+                .get_or_compute(key(surrogate, 0, *policy, [0.0; 3]), || {
+                    self.rrc_table_computed(tyre, load)
+                }),
+            TyreRrc::Anchored {
+                surrogate,
+                rrc_iso,
+                fz_iso_n,
+                test_pressure_kpa,
+            } => self.rrc_memo.get_or_compute(
+                key(
+                    surrogate,
+                    1,
+                    OutsidePolicy::Error,
+                    [*rrc_iso, *fz_iso_n, *test_pressure_kpa],
+                ),
+                || self.rrc_table_computed(tyre, load),
+            ),
+        }
+    }
+
+    /// [`Compiled::rrc_table`] without the memo.
+    fn rrc_table_computed(
+        &self,
+        tyre: &Tyre,
+        load: f64,
+    ) -> Result<(SpeedTable, RrcChoice, f64, bool)> {
         let g = tyre.geometry();
         let v_max = self.v_table_max_mps;
         let at = |groove_mm: f64| RrcInputs {
