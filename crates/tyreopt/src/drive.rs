@@ -480,6 +480,7 @@ fn simulate_quiet(
     let (mut f_buf, mut p_buf, mut fr_buf) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
     let mut b_buf = [0.0f64; BLOCK];
     let (mut engine_drag_j, mut retarder_j, mut aux_motored_j) = (0.0, 0.0, 0.0);
+    let has_retarder = dl.has_retarder();
     let mut g_buf = [0usize; BLOCK];
     let mut start = 0;
     while start < n {
@@ -580,7 +581,11 @@ fn simulate_quiet(
             let e_aux = aux_w * dt;
             let e_eng = p_eng * dt;
             let e_brake = b_buf[j] * dt;
-            let e_ret = dl.retarder_w(gear, w_buf[j]) * dt;
+            let e_ret = if has_retarder {
+                dl.retarder_w(gear, w_buf[j]) * dt
+            } else {
+                0.0
+            };
             driveline_loss_j += e_eng - e_aux - e_wheel - e_brake - e_ret;
             aux_j += e_aux;
             brake_j += e_brake;
@@ -931,12 +936,7 @@ fn vecto_amt_gear(
         move |g: usize| -> GearOp {
             let e = dl.point_accel(g, w, t, alpha);
             let fl = dl.engine.full_load_nm(e.n_rpm);
-            let w_e = e.power_w / e.torque_nm.abs().max(1e-9);
-            let w_e = if w_e.is_finite() && w_e > 0.0 {
-                w_e
-            } else {
-                crate::units::rpm_to_radps(e.n_rpm)
-            };
+            let w_e = crate::units::rpm_to_radps(e.n_rpm);
             let tq = e.torque_nm.min(fl);
             let f_full = (fl - dl.aux_w / w_e) * dl.total_ratio[g] * dl.efficiency[g] / r;
             GearOp {

@@ -101,6 +101,11 @@ impl Driveline {
         self.losses.is_some()
     }
 
+    /// Whether a retarder is fitted (its drag is then charged at every step).
+    pub fn has_retarder(&self) -> bool {
+        self.losses.as_deref().is_some_and(|l| l.retarder.is_some())
+    }
+
     /// Retarder drag power \[W\] in gear `g` at wheel speed `w_wheel` [rad/s] (0 without one).
     #[inline]
     pub fn retarder_w(&self, g: usize, w_wheel: f64) -> f64 {
@@ -247,9 +252,9 @@ impl Driveline {
         };
         tq += t_inertia;
         let fl = eng.full_load_nm(n);
+        let drag = eng.drag_nm(n);
         let mut brake_w = 0.0;
         if t_wheel < 0.0 {
-            let drag = eng.drag_nm(n);
             if !closed {
                 // clutch open: the engine idles with its auxiliaries, the brakes take it all
                 tq = self.aux_w / w;
@@ -260,7 +265,7 @@ impl Driveline {
                 tq = drag;
             }
         }
-        let fuel = if tq > 0.0 || tq > eng.drag_nm(n) {
+        let fuel = if tq > 0.0 || tq > drag {
             eng.fuel_g_per_s(n, tq)
         } else {
             0.0 // fuel cut: the engine is motored
