@@ -33,6 +33,21 @@
 //! * `retarder`: a retarder's idling drag (VECTO's `E_ret_loss`), 0 without one.
 //! * `aux`: auxiliary power × time, at standstill too.
 //!
+//! With VECTO's AMT (`shift = "vecto-amt"`) every gear change while moving opens the clutch for
+//! the gearbox's traction interruption (`TracInt`, 1 s AMT, 2 s MT), as VECTO's gearbox does
+//! (disengaged until the engage time): for that time the engine only carries the auxiliaries
+//! (fuel at the new gear's engine speed with the auxiliaries' torque, at least idle speed) and
+//! the vehicle rolls free. Traction the trace needed then is not delivered: the vehicle falls
+//! behind by that kinetic energy (the *deficit*), braking the trace needed is first taken from
+//! the deficit (the slower vehicle brakes less) and the rest goes to the service brake. While
+//! a deficit remains, the driver catches up with extra traction, within its `.vacc`
+//! acceleration limit and 95 % of the gear's full-load force. The speed deficit
+//! Δv = deficit / (m_eff·v) makes each cell take ds·Δv / (v·(v − Δv)) longer; that time costs
+//! the auxiliaries and the engine's no-load fuel. `inertia` then is the vehicle's actual change
+//! of kinetic energy (the trace's, less the deficit at the end), so the identity still closes
+//! per cell. Tyre slip and wear stay those of the trace (the interruption moves traction a few
+//! metres along the road).
+//!
 //! The loop is a tight pass over plain arrays: no allocation, no trait objects (the trace
 //! [`Recorder`] is a generic parameter, a no-op unless a trace is asked for).
 
@@ -235,6 +250,16 @@ pub struct DriveResult {
     pub max_torque_fraction: f64,
     /// Gear changes.
     pub gear_shifts: u32,
+    /// Whether shifts interrupt traction (VECTO's AMT with a traction interruption > 0).
+    pub interrupts_traction: bool,
+    /// Gear changes while moving that opened the clutch (VECTO's AMT).
+    pub clutch_openings: u32,
+    /// Time the clutch was open for the AMT's traction interruptions \[s\] (0 for the other
+    /// strategies).
+    pub clutch_open_s: f64,
+    /// Time the traction interruptions added (the driver behind the trace, then catching up)
+    /// \[s\]; included in `drive_time_s`.
+    pub interruption_delay_s: f64,
     /// Front tyre wear over the run \[mm\].
     pub wear_front_mm: f64,
     /// Rear tyre wear over the run \[mm\].
@@ -297,7 +322,8 @@ pub struct Step {
     pub accel_mps2: f64,
     /// Road grade [%].
     pub grade_pct: f64,
-    /// Gear (1-based).
+    /// Gear (1-based); 0 while the clutch is open for a whole cell (a shift's traction
+    /// interruption), as in VECTO's `.vmod`.
     pub gear: usize,
     /// Engine speed \[rpm\].
     pub engine_rpm: f64,
@@ -660,7 +686,14 @@ fn simulate_general<R: Recorder>(
     let inv_nt = trailer.map_or(0.0, |t| 1.0 / f64::from(t.n_tyres));
     let direct = table.is_none();
     let mut amt = amt.cloned();
+    // VECTO's AMT opens the clutch at each shift while moving (see the module docs)
+    let t_int = match (strategy, amt.as_ref()) {
+        (ShiftStrategy::VectoAmt, Some(s)) => s.settings().traction_interruption_s,
+        _ => 0.0,
+    };
+    let mut gap = Interruption::default();
     let mut out = standstill(cyc, dl);
+    out.interrupts_traction = strategy == ShiftStrategy::VectoAmt && amt.is_some();
     let mut gear = 0usize;
     let mut t = 0.0;
     let mut dist = 0.0;
@@ -777,6 +810,8 @@ fn simulate_general<R: Recorder>(
         // exactly what an untraced one does.
         let mut gear_shown = usize::MAX;
         let alpha_wheel = cyc.accel_mps2[i] / r_drive;
+        // this cell's share of a traction interruption (VECTO's AMT only)
+        let mut cell = GapCell::default();
         let (fuel_rate, p_eng, frac, n_eng, t_eng, fl, p_brake) = match table {
             Some(tab) if tab.covers(w_wheel, t_wheel * w_wheel) => {
                 let ([f, p, fr, b], g) = tab.at(w_wheel, t_wheel * w_wheel);
@@ -802,15 +837,55 @@ fn simulate_general<R: Recorder>(
                     }
                     ShiftStrategy::VectoAmt => match amt.as_mut() {
                         Some(s) => {
-                            let g = vecto_amt_gear(
-                                s,
-                                dl,
-                                t,
-                                cyc.v_node_mps[i] <= 0.0,
-                                (w_wheel, t_wheel, alpha_wheel),
-                                (f_wheel - m_eff * cyc.accel_mps2[i], m_eff, r_drive),
+                            let a = cyc.accel_mps2[i];
+                            // the force the driver may add to catch up: its .vacc limit
+                            let room_n = (cyc.accel_limit_mps2[i] - a).max(0.0) * m_eff;
+                            let from_stop = cyc.v_node_mps[i] <= 0.0;
+                            if from_stop {
+                                gap.open_left_s = 0.0; // at rest the clutch is open anyway
+                            }
+                            let g = if gap.open_left_s <= 0.0 {
+                                let f_want = f_wheel + (gap.deficit_j / ds).min(room_n);
+                                let g = vecto_amt_gear(
+                                    s,
+                                    dl,
+                                    t,
+                                    from_stop,
+                                    (w_wheel, f_want * r_drive, alpha_wheel),
+                                    (f_wheel - m_eff * a, m_eff, r_drive),
+                                );
+                                if g != gear && i > 0 && !from_stop && t_int > 0.0 {
+                                    gap.open_left_s = t_int;
+                                    out.clutch_openings += 1;
+                                }
+                                g
+                            } else {
+                                gear // no shift decision while the clutch is open
+                            };
+                            let f_full = 0.95 * full_load_wheel_force(dl, g, w_wheel, r_drive);
+                            cell = gap.cell(
+                                (dt, ds, v, m_eff),
+                                f_wheel,
+                                room_n.min((f_full - f_wheel).max(0.0)),
                             );
-                            dl.point_accel(g, w_wheel, t_wheel, alpha_wheel)
+                            let n_open = radps_to_rpm(w_wheel * dl.total_ratio[g]).max(idle);
+                            cell.open_fuel_g_per_s = eng.fuel_g_per_s(
+                                n_open,
+                                dl.aux_w / crate::units::rpm_to_radps(n_open),
+                            );
+                            if cell.open < 1.0 {
+                                dl.point_accel(g, w_wheel, cell.f_closed_n * r_drive, alpha_wheel)
+                            } else {
+                                EnginePoint {
+                                    gear: g,
+                                    n_rpm: n_open,
+                                    torque_nm: 0.0,
+                                    power_w: 0.0,
+                                    fuel_g_per_s: 0.0,
+                                    load_fraction: 0.0,
+                                    brake_w: 0.0,
+                                }
+                            }
                         }
                         None => dl.fuel_optimal_accel(w_wheel, t_wheel, alpha_wheel),
                     },
@@ -843,25 +918,34 @@ fn simulate_general<R: Recorder>(
         }
         // Engine side of the balance: e_eng = e_wheel + brake + loss + retarder + aux + the
         // engine's own inertia work (clutch closed only).
-        let e_aux = dl.aux_w * dt;
-        let e_eng = p_eng * dt; // incl. aux
-        let e_brk = p_brake * dt;
-        let e_ret = dl.retarder_w(gear, w_wheel) * dt;
+        // With a traction interruption the engine drives the wheels for dt_c only; it carries
+        // the auxiliaries for the rest of the cell and for the delay (see the module docs).
+        let dt_c = dt * (1.0 - cell.open);
+        let dt_free = dt - dt_c + cell.delay_s;
+        let e_aux = dl.aux_w * (dt + cell.delay_s);
+        let e_eng = p_eng * dt_c + dl.aux_w * dt_free; // incl. aux
+        let e_brk = p_brake * dt_c;
+        let e_ret = dl.retarder_w(gear, w_wheel) * dt_c;
         let e_inert_eng = {
             let i_tot = dl.total_ratio[gear];
             let w_eng = w_wheel * i_tot;
             if radps_to_rpm(w_eng) >= idle {
-                dl.engine_inertia_kg_m2() * alpha_wheel * i_tot * w_eng * dt
+                dl.engine_inertia_kg_m2() * alpha_wheel * i_tot * w_eng * dt_c
             } else {
                 0.0
             }
         };
-        let loss = e_eng - e_aux - e_wheel - e_brk - e_ret - e_inert_eng;
+        // what the driveline delivered to the wheels: the trace's work while the clutch was
+        // closed, plus any catching up
+        let e_drive = e_wheel * (1.0 - cell.open) + cell.caught_up_j;
+        let loss = e_eng - e_aux - e_drive - e_brk - e_ret - e_inert_eng;
         out.driveline_loss_j += loss;
-        out.inertia_j += e_inert_eng;
+        out.inertia_j += e_inert_eng + cell.inertia_j;
         out.tyre_slip_j += g_r * v * dt * (s_x / (1.0 - s_x));
         out.aux_j += e_aux;
-        out.brake_j += e_brk;
+        out.brake_j += e_brk + cell.brake_j;
+        out.clutch_open_s += dt - dt_c;
+        out.interruption_delay_s += cell.delay_s;
         out.retarder_j += e_ret;
         let (e_pos, e_drag) = if e_eng > 0.0 {
             (e_eng, 0.0)
@@ -873,9 +957,9 @@ fn simulate_general<R: Recorder>(
         if e_eng <= 0.0 {
             out.aux_motored_j += e_aux;
         }
-        out.fuel_g += fuel_rate * dt;
-        t += dt;
-        out.drive_time_s += dt;
+        out.fuel_g += fuel_rate * dt_c + cell.open_fuel_g_per_s * dt_free;
+        t += dt + cell.delay_s;
+        out.drive_time_s += dt + cell.delay_s;
         if !R::ACTIVE {
             continue;
         }
@@ -888,7 +972,9 @@ fn simulate_general<R: Recorder>(
             speed_kmh: v * 3.6,
             accel_mps2: cyc.accel_mps2[i],
             grade_pct: sa / ca * 100.0,
-            gear: if gear_shown == usize::MAX {
+            gear: if cell.open >= 1.0 {
+                0
+            } else if gear_shown == usize::MAX {
                 gear + 1
             } else {
                 gear_shown + 1
@@ -905,10 +991,10 @@ fn simulate_general<R: Recorder>(
             surface_temp_front_c: wf.surface_temp_c,
             surface_temp_rear_c: wr.surface_temp_c,
             wheel_force_n: f_wheel,
-            wheel_work_j: e_wheel,
+            wheel_work_j: e_drive - cell.brake_j,
             engine_positive_j: e_pos,
             driveline_loss_j: loss,
-            brake_j: e_brk,
+            brake_j: e_brk + cell.brake_j,
             engine_drag_j: e_drag,
             retarder_j: e_ret,
             engine_inertia_j: e_inert_eng,
@@ -917,6 +1003,94 @@ fn simulate_general<R: Recorder>(
     }
     out.distance_m = cyc.distance_m;
     out
+}
+
+/// A traction interruption in progress: when the clutch engages again, and how far (in kinetic
+/// energy) the vehicle is behind the trace.
+/// The open time runs on the trace's clock (a cell's `dt`), so each opening lasts the
+/// interruption exactly unless the vehicle comes to rest first.
+#[derive(Debug, Clone, Copy, Default)]
+struct Interruption {
+    /// The clutch stays open for this much longer \[s\] (0: closed).
+    open_left_s: f64,
+    /// Kinetic energy the vehicle lacks against the trace \[J\] (>= 0).
+    deficit_j: f64,
+}
+
+/// One cell's share of a traction interruption (all zero without one).
+#[derive(Debug, Clone, Copy, Default)]
+struct GapCell {
+    /// Share of the cell's time with the clutch open [0, 1].
+    open: f64,
+    /// Mean force the driveline delivers while the clutch is closed \[N\] (the trace's plus
+    /// the catching up).
+    f_closed_n: f64,
+    /// Extra wheel work delivered to catch up \[J\].
+    caught_up_j: f64,
+    /// Service-brake work while the clutch is open \[J\].
+    brake_j: f64,
+    /// Change of the vehicle's kinetic energy beyond the trace's \[J\]: caught up (+) less
+    /// fallen behind (−), plus the braking the deficit spared.
+    inertia_j: f64,
+    /// Extra time the speed deficit costs in this cell \[s\].
+    delay_s: f64,
+    /// Fuel rate while the engine carries only the auxiliaries [g/s].
+    open_fuel_g_per_s: f64,
+}
+
+impl Interruption {
+    /// Advance over a cell of duration, length, mean speed and effective mass
+    /// `(dt, ds, v, m_eff)` [s, m, m/s, kg] whose trace needs the wheel force `f_wheel` \[N\];
+    /// the driver may add up to `room_n` \[N\] to catch up.
+    fn cell(
+        &mut self,
+        (dt, ds, v, m_eff): (f64, f64, f64, f64),
+        f_wheel: f64,
+        room_n: f64,
+    ) -> GapCell {
+        let d0 = self.deficit_j;
+        let open = (self.open_left_s / dt).clamp(0.0, 1.0);
+        self.open_left_s = (self.open_left_s - dt).max(0.0);
+        let mut c = GapCell {
+            open,
+            f_closed_n: f_wheel,
+            ..GapCell::default()
+        };
+        if open > 0.0 {
+            let w_open = f_wheel * ds * open;
+            if w_open > 0.0 {
+                self.deficit_j += w_open; // traction not delivered: the vehicle falls behind
+                c.inertia_j -= w_open;
+            } else {
+                let spared = self.deficit_j.min(-w_open);
+                self.deficit_j -= spared;
+                c.inertia_j += spared;
+                c.brake_j = -w_open - spared;
+            }
+        }
+        if open < 1.0 && self.deficit_j > 0.0 {
+            let ds_c = ds * (1.0 - open);
+            let up = self.deficit_j.min(room_n * ds_c);
+            self.deficit_j -= up;
+            c.caught_up_j = up;
+            c.inertia_j += up;
+            c.f_closed_n = f_wheel + up / ds_c;
+        }
+        let d_mean = 0.5 * (d0 + self.deficit_j);
+        if d_mean > 0.0 && v > 0.1 {
+            let dv = (d_mean / (m_eff * v)).min(0.5 * v);
+            c.delay_s = ds * dv / (v * (v - dv));
+        }
+        c
+    }
+}
+
+/// Full-load force at the wheels of radius `r` \[m\] in gear `g` at wheel speed `w_wheel`
+/// [rad/s], the auxiliaries' torque deducted, through the constant efficiency \[N\].
+fn full_load_wheel_force(dl: &Driveline, g: usize, w_wheel: f64, r: f64) -> f64 {
+    let n = radps_to_rpm(w_wheel * dl.total_ratio[g]).max(dl.engine.idle_speed_rpm);
+    let w_e = crate::units::rpm_to_radps(n);
+    (dl.engine.full_load_nm(n) - dl.aux_w / w_e) * dl.total_ratio[g] * dl.efficiency[g] / r
 }
 
 /// VECTO's AMT choice for one cell: the start gear when the cell starts from standstill, else
@@ -1001,5 +1175,59 @@ mod tests {
             let general = simulate_general(c.cycle(), c.vehicle(), dl, table, None, prep, &mut ());
             assert_eq!(fast, general, "{}", s.mission.name);
         }
+    }
+}
+
+#[cfg(test)]
+mod interruption_tests {
+    use super::*;
+
+    /// A cell wholly inside an interruption, then catching up, by hand: 10 kN over 10 m at
+    /// 10 m/s (1 s) with 20 t effective mass.
+    #[test]
+    fn fall_behind_then_catch_up_by_hand() {
+        let mut g = Interruption {
+            open_left_s: 1.5,
+            deficit_j: 0.0,
+        };
+        let c = g.cell((1.0, 10.0, 10.0, 20_000.0), 10_000.0, 5_000.0);
+        assert_eq!(c.open, 1.0);
+        assert_eq!(g.deficit_j, 100_000.0); // F·ds not delivered
+        assert_eq!(c.inertia_j, -100_000.0);
+        assert_eq!((c.caught_up_j, c.brake_j), (0.0, 0.0));
+        // mean deficit 50 kJ → Δv = 50e3 / (20e3 · 10) = 0.25 m/s; ds·Δv / (v·(v − Δv))
+        assert!((c.delay_s - 10.0 * 0.25 / (10.0 * 9.75)).abs() < 1e-15);
+        assert!((g.open_left_s - 0.5).abs() < 1e-15);
+        // half open, then 5 kN of room over the closed 5 m: 25 kJ made up
+        let c = g.cell((1.0, 10.0, 10.0, 20_000.0), 10_000.0, 5_000.0);
+        assert_eq!(c.open, 0.5);
+        assert_eq!(g.deficit_j, 100_000.0 + 50_000.0 - 25_000.0);
+        assert_eq!(c.caught_up_j, 25_000.0);
+        assert_eq!(c.inertia_j, -50_000.0 + 25_000.0);
+        assert_eq!(c.f_closed_n, 10_000.0 + 25_000.0 / 5.0);
+        assert_eq!(g.open_left_s, 0.0);
+        // closed and braking 20 kN with 50 kN of room: the rest of the deficit is made up by
+        // braking less (the driveline's force rises from −20 to −7.5 kN)
+        let c = g.cell((1.0, 10.0, 10.0, 20_000.0), -20_000.0, 50_000.0);
+        assert_eq!(c.open, 0.0);
+        assert_eq!(g.deficit_j, 0.0);
+        assert_eq!(c.caught_up_j, 125_000.0);
+        assert_eq!(c.f_closed_n, -20_000.0 + 12_500.0);
+    }
+
+    /// Braking while the clutch is open: the deficit is taken first, the service brake the
+    /// rest; the vehicle's extra kinetic-energy change is what the deficit spared.
+    #[test]
+    fn braking_with_the_clutch_open_spares_the_deficit_first() {
+        let mut g = Interruption {
+            open_left_s: 2.0,
+            deficit_j: 30_000.0,
+        };
+        let c = g.cell((1.0, 10.0, 10.0, 20_000.0), -5_000.0, 1e9);
+        assert_eq!(g.deficit_j, 0.0);
+        assert_eq!(c.inertia_j, 30_000.0);
+        assert_eq!(c.brake_j, 50_000.0 - 30_000.0);
+        // wheel work as the trace records it: driveline 0, less the service brake
+        assert_eq!(c.caught_up_j, 0.0);
     }
 }

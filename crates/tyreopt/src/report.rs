@@ -434,8 +434,24 @@ pub struct Report {
     pub violations: Vec<String>,
     /// Gear changes over the run.
     pub gear_shifts: u32,
+    /// Traction interruptions of VECTO's AMT (`shift = "vecto-amt"`): how long the clutch was
+    /// open, and how much time that added. Absent for the other shift strategies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub traction_interruption: Option<TractionInterruption>,
     /// Each axle group: position, unit, load, tyre, RRC, wear, life and cost.
     pub axles: Vec<AxleReport>,
     /// Warnings (validity clamping, torque limits, …).
     pub warnings: Vec<String>,
+}
+
+/// The AMT's traction interruptions over a run (see `crate::drive`'s module docs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TractionInterruption {
+    /// Gear changes while moving that opened the clutch.
+    pub shifts: u32,
+    /// Time with the clutch open \[s\].
+    pub clutch_open_s: f64,
+    /// Time the interruptions added to the run (behind the trace, then catching up) \[s\];
+    /// included in `duration_s`.
+    pub delay_s: f64,
 }

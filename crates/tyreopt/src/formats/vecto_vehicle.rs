@@ -1024,6 +1024,7 @@ pub fn load_vecto_vehicle(
             final_drive_efficiency: eta_axle,
             shift: ShiftSettings {
                 strategy: opts.shift,
+                traction_interruption_s: Some(gbx.traction_interruption_s),
                 ..ShiftSettings::default()
             },
             gear_loss_maps,

@@ -192,6 +192,10 @@ pub struct Cycle {
     pub curvature_per_m: Vec<f64>,
     /// Per cell: target speed [m/s] (after stops and limits, before the driver).
     pub v_target_mps: Vec<f64>,
+    /// Per cell: the driver's acceleration limit at the cell's mean speed [m/s²] (the `.vacc`
+    /// maximum): how hard the driver may accelerate to catch up with the trace after a
+    /// traction interruption (see [`crate::drive`]).
+    pub accel_limit_mps2: Vec<f64>,
     /// Per node: standstill time \[s\] (stops).
     pub stop_s: Vec<f64>,
     /// Total altitude change \[m\] (end − start), from the resampled grades: Σ Δs·grade/100.
@@ -380,6 +384,7 @@ pub fn compile(
                 stop_s: vec![0.0; cells + 1],
                 altitude_change_m: h_prev - h_start,
             },
+            limits,
             lateral_accel_rms_m_s2,
             settings.max_merged_step_m,
         ));
@@ -457,6 +462,7 @@ pub fn compile(
             stop_s,
             altitude_change_m: h_prev - h_start,
         },
+        limits,
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
     ))
@@ -593,7 +599,12 @@ struct FineGrid {
     altitude_change_m: f64,
 }
 
-fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64) -> Cycle {
+fn assemble(
+    fine: FineGrid,
+    limits: &AccelLimits,
+    lateral_accel_rms_m_s2: f64,
+    max_merged_step_m: f64,
+) -> Cycle {
     let FineGrid {
         name,
         ds,
@@ -690,6 +701,7 @@ fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64)
             (i as u32, t)
         })
         .unzip();
+    let accel_limit_mps2 = v_mean.iter().map(|&v| limits.acc.at(v)).collect();
     Cycle {
         name,
         base_step_m: ds,
@@ -704,6 +716,7 @@ fn assemble(fine: FineGrid, lateral_accel_rms_m_s2: f64, max_merged_step_m: f64)
         coast: coast_c,
         curvature_per_m: curv_c,
         v_target_mps: vt_c,
+        accel_limit_mps2,
         stop_s: stops,
         altitude_change_m,
         distance_m: ds * n_fine as f64,

@@ -186,6 +186,13 @@ impl PreparedFitment<'_> {
             violations,
             constraints,
             gear_shifts: d.gear_shifts,
+            traction_interruption: d.interrupts_traction.then_some(
+                crate::report::TractionInterruption {
+                    shifts: d.clutch_openings,
+                    clutch_open_s: d.clutch_open_s,
+                    delay_s: d.interruption_delay_s,
+                },
+            ),
             axles,
             warnings,
         })

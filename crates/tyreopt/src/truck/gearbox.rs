@@ -56,6 +56,10 @@ pub struct ShiftSettings {
     /// Torque reserve [%]: a gear is kept only if its full-load torque exceeds the demand by
     /// this margin (VECTO's AMT default is 20 %); relaxed to 0 % when no gear keeps it.
     pub torque_reserve_pct: f64,
+    /// `vecto-amt` only: how long the clutch stays open at each gear change \[s\] (VECTO's
+    /// `TracInt`; 1 s for an AMT, 2 s for a manual gearbox, 0 for none). Default 1 s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub traction_interruption_s: Option<f64>,
 }
 
 impl Default for ShiftSettings {
@@ -66,6 +70,7 @@ impl Default for ShiftSettings {
             downshift_reference_rpm: 1900.0,
             shift_factor: 0.8,
             torque_reserve_pct: 20.0,
+            traction_interruption_s: None,
         }
     }
 }
@@ -93,6 +98,14 @@ impl ShiftSettings {
             0.0,
             90.0,
         )?;
+        if let Some(t) = self.traction_interruption_s {
+            check_range(
+                "truck.powertrain.shift.traction_interruption_s",
+                t,
+                0.0,
+                5.0,
+            )?;
+        }
         Ok(())
     }
 }

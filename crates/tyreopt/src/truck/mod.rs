@@ -693,7 +693,16 @@ impl Truck {
                 )?;
                 Some(shift_polygon::AmtShifter::new(
                     polygons,
-                    shift_polygon::AmtSettings::default(),
+                    {
+                        let d = shift_polygon::AmtSettings::default();
+                        shift_polygon::AmtSettings {
+                            traction_interruption_s: p
+                                .shift
+                                .traction_interruption_s
+                                .unwrap_or(d.traction_interruption_s),
+                            ..d
+                        }
+                    },
                     shift_polygon::EngineSpeeds::of(&self.engine)?,
                 )?)
             }
