@@ -74,6 +74,13 @@ fn table(rows: &[tyreopt::study::vecto::CheckRow]) -> String {
                 r.loss_maps_missing.join(", ")
             );
         }
+        if let Some(ti) = r.traction_interruption {
+            let _ = writeln!(
+                s,
+                "  tyreopt: {} gear shifts; clutch open {:.1} s at {} of them (traction interruption), which cost {:.1} s",
+                r.gear_shifts, ti.clutch_open_s, ti.shifts, ti.delay_s
+            );
+        }
         let _ = writeln!(
             s,
             "  {:<30} {:>12} {:>12} {:>8}",

@@ -1072,6 +1072,13 @@ fn vecto_check_prints_terms_per_payload_and_refuses_a_bad_cycle() {
         let rel = roll["rel"].as_f64().unwrap();
         assert!(rel.abs() < 0.01, "{rel}");
         assert!(r["loss_maps_missing"].as_array().unwrap().is_empty());
+        // AMT_12.vgbx: TracInt 1 s, so the clutch is open 1 s per opening (none cut short by a
+        // stop on LongHaul at these loads)
+        let ti = &r["traction_interruption"];
+        let n = ti["shifts"].as_f64().unwrap();
+        assert!(n > 10.0 && n <= r["gear_shifts"].as_f64().unwrap());
+        assert!((ti["clutch_open_s"].as_f64().unwrap() - n).abs() < 1e-6 * n);
+        assert!(ti["delay_s"].as_f64().unwrap() > 0.0);
     }
     // The Class 2 vsum also holds the Class 5 job's rows: only the job's own three are taken.
     let v2 = ok_json(&[
@@ -1090,6 +1097,13 @@ fn vecto_check_prints_terms_per_payload_and_refuses_a_bad_cycle() {
         .map(|r| r["job"].as_str().unwrap())
         .collect();
     assert_eq!(jobs, ["1-0", "1-1", "1-2"]);
+    // MT_6.vgbx: TracInt 2 s
+    for r in v2.as_array().unwrap() {
+        let ti = &r["traction_interruption"];
+        let n = ti["shifts"].as_f64().unwrap();
+        assert!(ti["clutch_open_s"].as_f64().unwrap() <= 2.0 * n + 1e-9);
+        assert!(ti["clutch_open_s"].as_f64().unwrap() > 1.5 * n);
+    }
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyreopt"))
         .args(["vecto-check", &job, &vsum, "--cycle", "Urban"])
         .output()

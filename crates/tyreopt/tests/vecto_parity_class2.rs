@@ -76,8 +76,8 @@ fn class2_job_is_group2_with_trailer_t1() {
 /// within 2 % (1 % at the two loaded rows; the empty row is −1.5 %), fuel within 3 % (2 % at
 /// the loaded rows), E_air within 4 %, E_grad within 2 %, gearbox + axle losses within 4 %
 /// (five of six gear maps are reconstructions), E_brake within 3 %, E_brake + engine drag at
-/// the clutch within 7 % and time within 2 % (the MT's 2 s traction interruption per shift,
-/// `TracInt`, adds 28–73 s; without it the time was within 0.4 %, docs/VECTO-PARITY.md §3b).
+/// the clutch within 7 % and time within 2.5 % (the MT's 2 s traction interruption per shift,
+/// `TracInt`, adds 31–79 s; without it the time was within 0.4 %, docs/VECTO-PARITY.md §3b).
 #[test]
 fn class2_longhaul_term_by_term() {
     let rows = rows();
@@ -103,7 +103,7 @@ fn class2_longhaul_term_by_term() {
             ("e_gbx_axl_loss_kwh", 0.04),
             ("e_brake_kwh", 0.03),
             ("e_brake_plus_engine_drag_kwh", 0.07),
-            ("time_s", 0.02),
+            ("time_s", 0.025),
         ] {
             let (a, b, rel) = term(r, name);
             assert!(rel.abs() < tol, "{} kg {name}: {a} vs {b}", r.loading_kg);

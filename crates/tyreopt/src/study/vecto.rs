@@ -125,6 +125,10 @@ pub struct CheckRow {
     pub vecto_fc_correction: f64,
     /// Loss maps the job names that could not be found (then constant efficiencies stood in).
     pub loss_maps_missing: Vec<String>,
+    /// tyreopt's gear changes over the run.
+    pub gear_shifts: u32,
+    /// tyreopt's traction interruptions (the AMT's or MT's `TracInt` at each shift).
+    pub traction_interruption: Option<crate::report::TractionInterruption>,
 }
 
 /// The terms of `report` beside `row` (VECTO's definitions, docs/VECTO-PARITY.md §1):
@@ -212,6 +216,8 @@ pub fn check(
                 terms,
                 vecto_fc_correction: corr,
                 loss_maps_missing: res.vehicle.loss_maps_missing.clone(),
+                gear_shifts: res.report.gear_shifts,
+                traction_interruption: res.report.traction_interruption,
             })
         })
         .collect()
