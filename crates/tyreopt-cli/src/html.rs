@@ -81,7 +81,26 @@ impl Page {
 
     /// A table; cells that look numeric are right-aligned; rows flagged `bad` are tinted.
     pub fn table(&mut self, header: &[String], rows: &[(Vec<String>, bool)]) {
-        let mut t = String::from("<table>\n<tr>");
+        self.table_grouped(&[], header, rows);
+    }
+
+    /// A table whose columns are grouped under a first header row: `groups` gives each group's
+    /// title and width in columns (empty: no group row; the widths must cover `header`).
+    pub fn table_grouped(
+        &mut self,
+        groups: &[(String, usize)],
+        header: &[String],
+        rows: &[(Vec<String>, bool)],
+    ) {
+        let mut t = String::from("<table>\n");
+        if !groups.is_empty() {
+            t.push_str("<tr>");
+            for (g, n) in groups {
+                let _ = write!(t, "<th colspan=\"{n}\">{}</th>", esc(g));
+            }
+            t.push_str("</tr>\n");
+        }
+        t.push_str("<tr>");
         for h in header {
             let _ = write!(t, "<th>{}</th>", esc(h));
         }
@@ -233,62 +252,98 @@ pub fn recommendation(rs: &[&Report], annual_km: Option<f64>) -> String {
     text
 }
 
-/// The ranked comparison of one mission's reports as a table.
+/// The axle groups of a vehicle, in the order its reports list them: (position, unit) —
+/// `steer`/`drive`/`trailer` and `rigid`/`tractor`/`semitrailer`.
+fn axle_groups(r: &Report) -> Vec<(String, String)> {
+    r.axles
+        .iter()
+        .map(|a| (a.position.clone(), a.unit.clone()))
+        .collect()
+}
+
+/// A column group's title: the position, with its unit when the vehicle has several units.
+fn group_title(position: &str, unit: &str, units: usize) -> String {
+    if units > 1 {
+        format!("{position} ({unit})")
+    } else {
+        position.to_string()
+    }
+}
+
+/// The ranked comparison of one mission's reports as a table: totals, then one column group
+/// per axle position (its tyre, RRC, tread life and wear cost; the tread life per millimetre
+/// is in [`wear_figure`]), then the constraints.
 pub fn ranking_table(page: &mut Page, rs: &[&Report]) {
     let Some(r0) = rs.first() else { return };
     let cur = &r0.cost.currency;
-    let header: Vec<String> = vec![
+    let groups = axle_groups(r0);
+    let units = {
+        let mut u: Vec<&str> = groups.iter().map(|(_, u)| u.as_str()).collect();
+        u.dedup();
+        u.len()
+    };
+    let mut header: Vec<String> = vec![
         "rank".into(),
-        "tyre".into(),
+        "tyres".into(),
         format!("total [{cur}/100 km]"),
         format!("fuel cost [{cur}/100 km]"),
         format!("wear cost [{cur}/100 km]"),
         "fuel [L/100 km]".into(),
-        "RRC front/rear [kg/t]".into(),
-        "front/rear life [km per mm]".into(),
-        "front/rear life [km]".into(),
+    ];
+    let mut col_groups = vec![(String::new(), header.len())];
+    for (pos, unit) in &groups {
+        header.extend([
+            "tyre".into(),
+            "RRC [kg/t]".into(),
+            "life [km]".into(),
+            format!("wear cost [{cur}/100 km]"),
+        ]);
+        col_groups.push((group_title(pos, unit, units), 4));
+    }
+    header.extend([
         "start grade [%]".into(),
         "understeer [deg/g]".into(),
         "ride a_w [m/s²]".into(),
         "feasible".into(),
-    ];
+    ]);
+    col_groups.push(("constraints".into(), 4));
     let rows: Vec<(Vec<String>, bool)> = rs
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            (
-                vec![
-                    (i + 1).to_string(),
-                    r.subject.tyre.clone(),
-                    fixed(r.cost.total_per_100km, 2),
-                    fixed(r.cost.fuel_per_100km, 2),
-                    fixed(r.cost.tyre_per_100km, 2),
-                    fixed(r.fuel.l_per_100km, 2),
-                    format!(
-                        "{} / {}",
-                        fixed(r.rrc.front_mean * 1000.0, 2),
-                        fixed(r.rrc.rear_mean * 1000.0, 2)
-                    ),
-                    format!(
-                        "{} / {}",
-                        grouped(km_per_mm(r.wear.front_mm_per_100km)),
-                        grouped(km_per_mm(r.wear.rear_mm_per_100km))
-                    ),
-                    format!(
-                        "{} / {}",
-                        grouped(r.wear.front_life_km),
-                        grouped(r.wear.rear_life_km)
-                    ),
-                    fixed(r.constraints.startability.max_grade_pct, 1),
-                    fixed(r.constraints.handling.k_us_deg_per_g, 2),
-                    fixed(r.constraints.ride.aw_rms_m_s2, 3),
-                    (if r.feasible { "yes" } else { "NO" }).into(),
-                ],
-                !r.feasible,
-            )
+            let mut row = vec![
+                (i + 1).to_string(),
+                r.subject.tyre.clone(),
+                fixed(r.cost.total_per_100km, 2),
+                fixed(r.cost.fuel_per_100km, 2),
+                fixed(r.cost.tyre_per_100km, 2),
+                fixed(r.fuel.l_per_100km, 2),
+            ];
+            for (pos, unit) in &groups {
+                match r
+                    .axles
+                    .iter()
+                    .find(|a| &a.position == pos && &a.unit == unit)
+                {
+                    Some(a) => row.extend([
+                        a.tyre.clone(),
+                        fixed(a.rrc_mean * 1000.0, 2),
+                        grouped(a.life_km),
+                        fixed(a.tyre_cost_per_100km, 2),
+                    ]),
+                    None => row.extend(std::iter::repeat_n("–".to_string(), 4)),
+                }
+            }
+            row.extend([
+                fixed(r.constraints.startability.max_grade_pct, 1),
+                fixed(r.constraints.handling.k_us_deg_per_g, 2),
+                fixed(r.constraints.ride.aw_rms_m_s2, 3),
+                (if r.feasible { "yes" } else { "NO" }).into(),
+            ]);
+            (row, !r.feasible)
         })
         .collect();
-    page.table(&header, &rows);
+    page.table_grouped(&col_groups, &header, &rows);
 }
 
 /// Constraint margins of each report as three bar charts (one per constraint, one bar per tyre).
@@ -356,7 +411,9 @@ pub fn energy_figure(page: &mut Page, r: &Report) {
         ("air drag", e.air),
         ("grade (net potential)", e.grade),
         ("inertia (net kinetic)", e.inertia),
-        ("braking and engine drag", e.brake),
+        ("service brakes", e.brake),
+        ("engine drag (motored)", e.engine_drag),
+        ("retarder drag", e.retarder),
         ("driveline losses", e.driveline_loss),
         ("  of which drive-tyre slip", e.tyre_slip),
         ("auxiliaries", e.aux),
@@ -387,17 +444,14 @@ pub fn energy_figure(page: &mut Page, r: &Report) {
     );
 }
 
-/// Wear per axle of each report as a bar chart [km per mm of tread].
+/// Wear per axle group of each report as a bar chart [km per mm of tread].
 pub fn wear_figure(page: &mut Page, rs: &[&Report]) {
     let mut bars = Vec::new();
     for r in rs {
-        for (axle, mm) in [
-            ("front", r.wear.front_mm_per_100km),
-            ("rear", r.wear.rear_mm_per_100km),
-        ] {
-            let k = km_per_mm(mm);
+        for a in &r.axles {
+            let k = km_per_mm(a.wear_mm_per_100km);
             bars.push(Bar {
-                label: format!("{} {axle}", r.subject.tyre),
+                label: format!("{} {}", r.subject.tyre, a.position),
                 value: k,
                 text: format!("{} km/mm", grouped(k)),
                 bad: false,

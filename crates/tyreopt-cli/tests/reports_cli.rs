@@ -283,6 +283,57 @@ fn compare_html_writes_the_comparison() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// A tractor-semitrailer's comparison groups its columns by position, each with the axle
+/// group's own tyre, RRC, life and wear cost from the report's `axles[]`; the energy figure
+/// has the service brakes, engine drag and retarder as separate terms.
+#[test]
+fn compare_html_groups_columns_by_position() {
+    let d = tmp("compare-html-positions");
+    let json = ok(&[
+        "compare",
+        "--vehicle",
+        "tractor-semitrailer-40t",
+        "--format",
+        "json",
+    ]);
+    ok(&[
+        "compare",
+        "--vehicle",
+        "tractor-semitrailer-40t",
+        "--html",
+        &d.display().to_string(),
+    ]);
+    let html = std::fs::read_to_string(d.join("report.html")).unwrap();
+    for g in [
+        "steer (tractor)",
+        "drive (tractor)",
+        "trailer (semitrailer)",
+    ] {
+        assert!(html.contains(&format!("<th colspan=\"4\">{g}</th>")), "{g}");
+    }
+    for t in ["service brakes", "engine drag (motored)", "retarder drag"] {
+        assert!(html.contains(t), "{t}");
+    }
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let reports = v.as_array().unwrap();
+    assert!(!reports.is_empty());
+    for r in reports {
+        for a in r["axles"].as_array().unwrap() {
+            let rrc = format!("{:.2}", a["rrc_mean"].as_f64().unwrap() * 1000.0);
+            let cost = format!("{:.2}", a["tyre_cost_per_100km"].as_f64().unwrap());
+            assert!(
+                html.contains(&format!("<td class=\"n\">{rrc}</td>")),
+                "{rrc}"
+            );
+            assert!(
+                html.contains(&format!("<td class=\"n\">{cost}</td>")),
+                "{cost}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 /// The subcommands, from the binary's own `help` listing is not independent; this is the list
 /// of `cmd_*.rs` modules the CLI dispatches to.
 const COMMANDS: [&str; 15] = [
