@@ -566,3 +566,24 @@ fn mg_per_stroke_csv_converts_with_eq_24() {
     assert!((m.fuel_g_per_h[2] - 33_750.0).abs() < 1e-9);
     assert_eq!(m.speed_rpm, vec![1000.0, 1000.0, 1500.0]);
 }
+
+/// VECTO 2.x job files write an auxiliary's `Technology` as one string (3.x: a list). The
+/// shipped 2015 12 t job parses, and is then refused by name: its technologies are not the
+/// generic ones whose declaration powers tyreopt has.
+#[test]
+fn vecto_2x_job_technology_string_parses_and_is_refused_by_key() {
+    let job = vecto_dir().join("generic-12t-delivery-truck_vecto3.0.1/12t Delivery Truck.vecto");
+    let spec = formats::vecto::read_vecto_job_file(&job).unwrap();
+    assert_eq!(
+        spec.aux[0],
+        (
+            "FAN".to_string(),
+            vec!["Belt driven or driven via transm. - Discrete step clutch".to_string()]
+        )
+    );
+    let opts = formats::vecto_vehicle::VectoVehicleOptions::group5_longhaul(0.0);
+    let e = formats::vecto_vehicle::load_vecto_job_with(&job, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("Body.Aux[0].Technology"), "{e}");
+}

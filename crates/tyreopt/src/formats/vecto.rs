@@ -1073,8 +1073,25 @@ pub struct JobSpec {
 struct JobAux {
     #[serde(rename = "ID")]
     id: String,
-    #[serde(rename = "Technology", default)]
+    /// A list in VECTO 3.x job files, one string in VECTO 2.x's (`FileVersion` 2).
+    #[serde(rename = "Technology", default, deserialize_with = "one_or_many")]
     technology: Vec<String>,
+}
+
+/// A JSON string or list of strings as a list.
+fn one_or_many<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Vec<String>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum OneOrMany {
+        One(String),
+        Many(Vec<String>),
+    }
+    Ok(match OneOrMany::deserialize(d)? {
+        OneOrMany::One(s) => vec![s],
+        OneOrMany::Many(v) => v,
+    })
 }
 
 #[derive(Deserialize)]
