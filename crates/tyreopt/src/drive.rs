@@ -367,6 +367,21 @@ pub struct Step {
     pub aux_j: f64,
 }
 
+impl Step {
+    /// Where the cell's engine work went \[J\]: wheels, driveline loss, auxiliaries, service
+    /// brake, engine drag, retarder and the engine's own inertia — equal to
+    /// `engine_positive_j` (the per-cell energy identity, see the module docs).
+    pub fn energy_uses_j(&self) -> f64 {
+        self.wheel_work_j
+            + self.driveline_loss_j
+            + self.aux_j
+            + self.brake_j
+            + self.engine_drag_j
+            + self.retarder_j
+            + self.engine_inertia_j
+    }
+}
+
 /// Receives each simulated cell (for traces); the no-op `()` costs nothing.
 pub trait Recorder {
     /// Whether steps are recorded at all (trace-only quantities are skipped when not).

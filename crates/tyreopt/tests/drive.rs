@@ -88,13 +88,7 @@ fn whole_run_energy_balance_and_independent_identities() {
             let lhs = st.engine_positive_j;
             // e_eng = wheel + brake + losses + retarder + aux + engine inertia; the negative
             // part of e_eng is the engine's drag
-            let rhs = st.wheel_work_j
-                + st.driveline_loss_j
-                + st.aux_j
-                + st.brake_j
-                + st.engine_drag_j
-                + st.retarder_j
-                + st.engine_inertia_j;
+            let rhs = st.energy_uses_j();
             assert!(
                 (lhs - rhs).abs() <= 1e-6 * lhs.abs().max(1.0),
                 "{road} step {i}: {lhs} vs {rhs}"

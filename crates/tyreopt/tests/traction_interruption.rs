@@ -72,13 +72,7 @@ fn clutch_time_delay_and_energy_identities() {
             assert!((e.aux - aux).abs() < 1e-9 * aux, "{} vs {aux}", e.aux);
             let mut open_cells = 0;
             for (k, st) in steps.iter().enumerate() {
-                let rhs = st.wheel_work_j
-                    + st.driveline_loss_j
-                    + st.aux_j
-                    + st.brake_j
-                    + st.engine_drag_j
-                    + st.retarder_j
-                    + st.engine_inertia_j;
+                let rhs = st.energy_uses_j();
                 assert!(
                     (st.engine_positive_j - rhs).abs() <= 1e-6 * rhs.abs().max(1.0),
                     "{road} step {k}: {} vs {rhs}",
