@@ -229,6 +229,39 @@ pub(crate) fn add_trailer(
     cb.per_tonne_km = (payload_t > 0.0).then(|| cb.total_per_100km / (payload_t * 100.0));
 }
 
+/// Add one further rear-group axle's tyres (a tag or second drive axle) to the rear position's
+/// cost, as [`add_trailer`] does for the semitrailer; returns the axle's tyre cost
+/// \[currency/100 km\].
+pub(crate) fn add_rear_axle(
+    cb: &mut CostBreakdown,
+    economics: &Economics,
+    front: &AxleTyreCost,
+    axle: &AxleTyreCost,
+    payload_t: f64,
+) -> f64 {
+    let t = match economics.mode {
+        CostMode::Thesis => {
+            tyre_cost_per_100km(
+                front.wear_mm_per_100km,
+                front.new_tread_depth_mm,
+                front.tyre_price,
+                1,
+            ) * f64::from(axle.tyre_count)
+        }
+        CostMode::PerAxle => tyre_cost_per_100km(
+            axle.wear_mm_per_100km,
+            axle.new_tread_depth_mm - axle.min_tread_depth_mm,
+            axle.tyre_price,
+            axle.tyre_count,
+        ),
+    };
+    cb.tyre_rear_per_100km += t;
+    cb.tyre_per_100km += t;
+    cb.total_per_100km = cb.fuel_per_100km + cb.tyre_per_100km;
+    cb.per_tonne_km = (payload_t > 0.0).then(|| cb.total_per_100km / (payload_t * 100.0));
+    t
+}
+
 use crate::error::at;
 
 #[cfg(test)]

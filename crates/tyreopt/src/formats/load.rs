@@ -202,6 +202,10 @@ pub const VEHICLES: &[(&str, &str)] = &[
         "tractor-semitrailer-40t",
         "vehicles/tractor-semitrailer-40t.toml",
     ),
+    (
+        "tractor-6x2-tag-semitrailer",
+        "vehicles/tractor-6x2-tag-semitrailer.toml",
+    ),
 ];
 
 /// An embedded vehicle by name (see [`VEHICLES`]); an unknown name is an error listing them.

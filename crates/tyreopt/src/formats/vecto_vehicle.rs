@@ -1050,6 +1050,7 @@ pub fn load_vecto_vehicle(
         packaging: Default::default(),
         compliance: Default::default(),
         semitrailer,
+        rear_axles: Vec::new(),
     };
     truck.validate().map_err(|e| match e {
         Error::Invalid { field, message } => {

@@ -52,7 +52,8 @@ pub fn compile(truck: &Truck, mission: &Mission) -> Result<Compiled> {
     let tables = truck.tables()?;
     let loads = truck.axle_loads(mission.payload_kg, mission.load_type);
     let (radius_m, inertia) = truck.planning_wheel();
-    let rot = f64::from(truck.tyres_front + truck.tyres_rear + truck.tyres_trailer()) * inertia
+    let rot = f64::from(truck.tyres_front + truck.tyres_rear_group() + truck.tyres_trailer())
+        * inertia
         / (radius_m * radius_m);
     let drv = VehicleForDriver {
         mass_kg: loads.mass_kg,

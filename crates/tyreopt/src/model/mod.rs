@@ -12,6 +12,7 @@
 //! both read the [`PreparedFitment`]; neither recomputes anything in it.
 
 mod assemble;
+pub mod axle_pass;
 mod calibrate;
 mod check;
 mod compile;
@@ -25,4 +26,4 @@ pub use calibrate::{Axle, WearCalibration};
 pub use check::AxleRrcCheck;
 pub use compile::{Compiled, compile};
 pub use feasibility::{finite_report, top_speed_mps};
-pub use prepare::{DEFAULT_CURB_TYRE_MASS_KG, PreparedAxle, PreparedFitment};
+pub use prepare::{DEFAULT_CURB_TYRE_MASS_KG, PreparedAxle, PreparedFitment, RearGroupAxle};

@@ -45,6 +45,20 @@ pub struct PreparedAxle {
     pub vertical_stiffness_n_per_m: f64,
 }
 
+/// One axle of a truck's rear group with several axles (docs/MULTI-AXLE.md §9): its place and
+/// share, its tyres as the constraints read them and as the per-axle pass drives them.
+#[derive(Debug, Clone)]
+pub struct RearGroupAxle {
+    /// Position, tyres, driven, share.
+    pub axle: crate::truck::RearAxle,
+    /// Its static load \[N\].
+    pub load_n: f64,
+    /// Its tyres (the fitment's drive tyre) at that load.
+    pub prepared: PreparedAxle,
+    /// The same as the drive loop's per-axle inputs (for [`super::axle_pass`]).
+    pub tyres: AxleTyres,
+}
+
 /// A fitment prepared on a compiled (truck, mission): built once by [`Compiled::prepare`], then
 /// [`PreparedFitment::evaluate`] runs the drive loop and the constraints on it.
 #[derive(Debug, Clone)]
@@ -60,6 +74,12 @@ pub struct PreparedFitment<'a> {
     pub(super) rear: PreparedAxle,
     pub(super) trailer: Option<PreparedAxle>,
     pub(super) drive: Prepared,
+    /// The rear group's axles when it has more than the drive axle (empty for a 4x2). The drive
+    /// loop then sees position groups: its rear slot the driven axles, its trailer slot the
+    /// non-driven rear axles with the semitrailer's group ([`super::axle_pass`] splits them).
+    pub(super) rear_group: Vec<RearGroupAxle>,
+    /// The semitrailer's own tyres when the loop's trailer slot also holds a tag axle.
+    pub(super) semitrailer_tyres: Option<AxleTyres>,
 }
 
 impl<'a> PreparedFitment<'a> {
@@ -96,6 +116,17 @@ impl<'a> PreparedFitment<'a> {
     /// What the drive loop reads.
     pub fn drive(&self) -> &Prepared {
         &self.drive
+    }
+
+    /// The vehicle the drive loop runs (this fitment's masses; with a rear group its rear and
+    /// trailer loads are the loop's position groups).
+    pub fn vehicle(&self) -> &crate::drive::Vehicle {
+        &self.vehicle
+    }
+
+    /// The rear group's axles, drive axle first, when there are several (empty for a 4x2).
+    pub fn rear_group(&self) -> &[RearGroupAxle] {
+        &self.rear_group
     }
 }
 
@@ -145,15 +176,70 @@ impl Compiled {
             }
             None => (None, None),
         };
+        if t.rear_axles.is_empty() {
+            return Ok(PreparedFitment {
+                compiled: self,
+                fitment,
+                drive: Prepared::new(&vehicle, af, ar, at),
+                vehicle,
+                loads,
+                front,
+                rear,
+                trailer,
+                rear_group: Vec::new(),
+                semitrailer_tyres: None,
+            });
+        }
+        // A rear group: each axle with the drive tyre at its share of the group's load.
+        let mut group = Vec::new();
+        for (i, a) in t.rear_group().into_iter().enumerate() {
+            let load_n = a.share * loads.rear_n;
+            let (p, d) = self
+                .prepare_axle(&fitment.rear, load_n, a.tyres, t.toe_rear(), 0.0)
+                .map_err(|e| name_axle(e, &format!("tyre.rear (rear axle {i})"), &fitment.rear))?;
+            group.push(RearGroupAxle {
+                axle: a,
+                load_n,
+                prepared: p,
+                tyres: d,
+            });
+        }
+        let v_max = self.v_table_max_mps;
+        let driven: Vec<(&AxleTyres, f64)> = group
+            .iter()
+            .filter(|g| g.axle.driven)
+            .map(|g| (&g.tyres, g.load_n))
+            .collect();
+        let mut free: Vec<(&AxleTyres, f64)> = group
+            .iter()
+            .filter(|g| !g.axle.driven)
+            .map(|g| (&g.tyres, g.load_n))
+            .collect();
+        if let Some(st) = &at {
+            free.insert(0, (st, loads.trailer_n));
+        }
+        vehicle.rear_load_n = driven.iter().map(|(_, f)| f).sum();
+        vehicle.trailer_load_n = free.iter().map(|(_, f)| f).sum();
+        let rear_slot = position_group(&driven, v_max)?;
+        let trailer_slot = if free.is_empty() {
+            None
+        } else {
+            Some(position_group(&free, v_max)?)
+        };
+        let shared = free.len() > 1;
+        let semitrailer_tyres = at.filter(|_| shared);
+        let rear = group[0].prepared;
         Ok(PreparedFitment {
             compiled: self,
             fitment,
-            drive: Prepared::new(&vehicle, af, ar, at),
+            drive: Prepared::new(&vehicle, af, rear_slot, trailer_slot),
             vehicle,
             loads,
             front,
             rear,
             trailer,
+            rear_group: group,
+            semitrailer_tyres,
         })
     }
 
@@ -171,7 +257,7 @@ impl Compiled {
         let m0 = t.curb_tyre_mass_kg.unwrap_or(DEFAULT_CURB_TYRE_MASS_KG);
         let (gf, gr) = (fitment.front.geometry(), fitment.rear.geometry());
         let dm_f = f64::from(t.tyres_front) * (gf.mass_kg - m0);
-        let dm_r = f64::from(t.tyres_rear) * (gr.mass_kg - m0);
+        let dm_r = f64::from(t.tyres_rear_group()) * (gr.mass_kg - m0);
         let l = self.loads;
         let g = crate::units::G;
         if let Some(tl) = l.trailer {
@@ -426,6 +512,44 @@ impl Compiled {
             }
         })
     }
+}
+
+/// Several axles as one position group of the drive loop: the group's RRC over speed is the
+/// load-weighted mean, Σ RRC_i·F_i / Σ F_i (so the loop's rolling resistance RRC·ΣF is the sum
+/// of the axles' exactly), its tyres and slip stiffness add up, its rotating inertia is the
+/// axles' (I/r² summed), and its wear model is the first axle's (the per-axle wear comes from
+/// [`super::axle_pass`]). One axle is returned as it is.
+fn position_group(axles: &[(&AxleTyres, f64)], v_max_mps: f64) -> Result<AxleTyres> {
+    let (first, _) = axles[0];
+    if axles.len() == 1 {
+        return Ok(first.clone());
+    }
+    let total: f64 = axles.iter().map(|(_, f)| f).sum();
+    let rrc = SpeedTable::from_batch(v_max_mps, |speeds| {
+        Ok(speeds
+            .iter()
+            .map(|v| {
+                let r = axles.iter().map(|(a, f)| a.rrc.at(*v) * f).sum::<f64>() / total;
+                (r, false)
+            })
+            .collect())
+    })?;
+    let n_tyres: u32 = axles.iter().map(|(a, _)| a.n_tyres).sum();
+    let rot: f64 = axles
+        .iter()
+        .map(|(a, _)| f64::from(a.n_tyres) * a.inertia_kg_m2 / (a.radius_m * a.radius_m))
+        .sum();
+    let r = first.radius_m;
+    let speed_terms = AxleSpeedTable::new(&rrc, &first.wear, v_max_mps);
+    Ok(AxleTyres {
+        rrc,
+        n_tyres,
+        radius_m: r,
+        slip_stiffness_n: axles.iter().map(|(a, _)| a.slip_stiffness_n).sum(),
+        inertia_kg_m2: rot * r * r / f64::from(n_tyres),
+        wear: first.wear,
+        speed_terms,
+    })
 }
 
 /// Name the axle and tyre in an error from preparing it (error path only).

@@ -1,6 +1,7 @@
 //! Run a prepared fitment: the drive loop, the constraints, the cost, and the [`Report`] built
 //! from their result types.
 
+use super::axle_pass::{AxleRun, PassAxle};
 use super::prepare::PreparedFitment;
 use crate::drive::{DriveResult, EngineMode, Recorder, simulate};
 use crate::error::Result;
@@ -30,10 +31,68 @@ impl PreparedFitment<'_> {
             &self.drive,
             rec,
         );
-        self.report(&d).and_then(super::feasibility::finite_report)
+        let (d, extra) = self.split_rear_group(d);
+        self.report(&d, &extra)
+            .and_then(super::feasibility::finite_report)
     }
 
-    fn report(&self, d: &DriveResult) -> Result<Report> {
+    /// With a rear group of several axles: the per-axle pass ([`super::axle_pass`]) over the
+    /// rear group (and the semitrailer when a tag axle shares its slot). Returns the loop's
+    /// result with `rear` the drive axle's (its rolling work the whole rear group's, as
+    /// `energy_kwh.roll_drive` reports it) and `trailer` the semitrailer's own, and the further
+    /// rear axles' runs. A 4x2 returns the loop's result unchanged.
+    fn split_rear_group(&self, d: DriveResult) -> (DriveResult, Vec<AxleRun>) {
+        if self.rear_group.is_empty() {
+            return (d, Vec::new());
+        }
+        let c = self.compiled;
+        let mut axles: Vec<PassAxle<'_>> = self
+            .rear_group
+            .iter()
+            .map(|g| PassAxle {
+                tyres: &g.tyres,
+                load_n: g.load_n,
+                driven: g.axle.driven,
+            })
+            .collect();
+        if let Some(st) = &self.semitrailer_tyres {
+            axles.push(PassAxle {
+                tyres: st,
+                load_n: self.loads.trailer_n,
+                driven: false,
+            });
+        }
+        let mut runs = super::axle_pass::run(&c.cycle, &self.vehicle, &self.drive, &axles);
+        let st_run = match self.semitrailer_tyres {
+            Some(_) => runs.pop(),
+            None => None,
+        };
+        let mut out = d.clone();
+        let roll_trailer = match (st_run, &self.trailer) {
+            (Some(r), _) => r.roll_j,
+            (None, Some(_)) => d.roll_trailer_j,
+            (None, None) => 0.0,
+        };
+        if let Some(r) = st_run {
+            out.rrc_trailer_x_m = r.rrc_x_m;
+            out.wear_trailer_mm = r.wear_mm;
+            out.temp_trailer_x_m = r.temp_x_m;
+        } else if self.trailer.is_none() {
+            out.rrc_trailer_x_m = 0.0;
+            out.wear_trailer_mm = 0.0;
+            out.temp_trailer_x_m = 0.0;
+            out.wear_trailer_sources = Default::default();
+        }
+        out.roll_trailer_j = roll_trailer;
+        out.roll_rear_j = d.roll_rear_j + d.roll_trailer_j - roll_trailer;
+        let main = runs.remove(0);
+        out.rrc_rear_x_m = main.rrc_x_m;
+        out.wear_rear_mm = main.wear_mm;
+        out.temp_rear_x_m = main.temp_x_m;
+        (out, runs)
+    }
+
+    fn report(&self, d: &DriveResult, extra: &[AxleRun]) -> Result<Report> {
         let c = self.compiled;
         let fit = self.fitment;
         let m = &c.mission;
@@ -82,6 +141,32 @@ impl PreparedFitment<'_> {
             ),
             m.payload_kg / 1000.0,
         );
+        let front_cost = axle_cost(
+            &fit.front,
+            self.front.net_tyre_price,
+            wear_f,
+            c.truck.tyres_front,
+        );
+        let extra_cost: Vec<f64> = self
+            .rear_group
+            .iter()
+            .skip(1)
+            .zip(extra)
+            .map(|(g, r)| {
+                crate::cost::add_rear_axle(
+                    &mut cb,
+                    e,
+                    &front_cost,
+                    &axle_cost(
+                        &fit.rear,
+                        g.prepared.net_tyre_price,
+                        r.wear_mm / d.distance_m * 1e5,
+                        g.axle.tyres,
+                    ),
+                    m.payload_kg / 1000.0,
+                )
+            })
+            .collect();
         let wear_t = d.wear_trailer_mm / d.distance_m * 1e5;
         if let Some(a) = &self.trailer {
             crate::cost::add_trailer(
@@ -97,7 +182,7 @@ impl PreparedFitment<'_> {
                 m.payload_kg / 1000.0,
             );
         }
-        let axles = self.axle_reports(d, &cb);
+        let axles = self.axle_reports(d, &cb, extra, &extra_cost);
         let feasible = constraints.limits.ok
             && constraints.startability.ok
             && constraints.handling.ok
@@ -194,7 +279,13 @@ impl PreparedFitment<'_> {
 
 impl PreparedFitment<'_> {
     /// The report's `axles[]`: steer, drive and (with a semitrailer) trailer groups.
-    fn axle_reports(&self, d: &DriveResult, cb: &crate::cost::CostBreakdown) -> Vec<AxleReport> {
+    fn axle_reports(
+        &self,
+        d: &DriveResult,
+        cb: &crate::cost::CostBreakdown,
+        extra: &[AxleRun],
+        extra_cost: &[f64],
+    ) -> Vec<AxleReport> {
         let c = self.compiled;
         let fit = self.fitment;
         let tractor = if c.truck.semitrailer.is_some() {
@@ -250,9 +341,23 @@ impl PreparedFitment<'_> {
                 d.rrc_rear_x_m,
                 d.wear_rear_mm,
                 d.temp_rear_x_m,
-                cb.tyre_rear_per_100km,
+                cb.tyre_rear_per_100km - extra_cost.iter().sum::<f64>(),
             ),
         ];
+        // further rear axles: a tag axle (`tag`) or a second drive axle (`drive`)
+        for ((g, r), cost) in self.rear_group.iter().skip(1).zip(extra).zip(extra_cost) {
+            v.push(group(
+                g.axle.position(),
+                tractor,
+                1,
+                &g.prepared,
+                &fit.rear,
+                r.rrc_x_m,
+                r.wear_mm,
+                r.temp_x_m,
+                *cost,
+            ));
+        }
         if let (Some(a), Some(st)) = (&self.trailer, &c.truck.semitrailer) {
             v.push(group(
                 "trailer",

@@ -6,6 +6,7 @@ pub mod driveline;
 pub mod engine;
 pub mod gearbox;
 pub mod losses;
+pub mod rear_group;
 pub mod ride;
 pub mod semitrailer;
 pub mod shift_polygon;
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use chassis::{Envelope, Packaging, SteeringCompliance, TruckLimits};
 pub use engine::{Curve, Engine, EngineData};
 pub use gearbox::{ShiftSettings, ShiftStrategy};
+pub use rear_group::{RearAxle, RearAxleSpec};
 pub use ride::{CabSeat, RideModelKind, TruckRide};
 pub use semitrailer::{AxleShares, SemitrailerSpec, TrailerLoads};
 
@@ -217,6 +219,11 @@ pub struct TruckSpec {
     /// semitrailer (its own load space and capacity; the truck's platform keys are unused).
     #[serde(default)]
     pub semitrailer: Option<SemitrailerSpec>,
+    /// Further axles of the rear group beside the drive axle at `wheelbase_m` (a tag axle, a
+    /// second drive axle); empty for a 4x2. The group shares its load in proportion to the
+    /// permitted loads ([`rear_group`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rear_axles: Vec<RearAxleSpec>,
 }
 
 /// The planning wheel's size when the truck names none: VECTO's 315/70 R22.5.
@@ -227,11 +234,27 @@ impl TruckSpec {
     pub fn validate(&self) -> Result<()> {
         check_positive("truck.curb_mass_kg", self.curb_mass_kg)?;
         check_positive("truck.wheelbase_m", self.wheelbase_m)?;
+        self.limits.validate()?;
+        if self.rear_axles.len() > rear_group::MAX_REAR_AXLES {
+            return Err(crate::Error::invalid(
+                "truck.rear_axles",
+                format!(
+                    "at most {} further rear axles, got {}",
+                    rear_group::MAX_REAR_AXLES,
+                    self.rear_axles.len()
+                ),
+            ));
+        }
+        let mut xs = vec![self.wheelbase_m];
+        for (i, a) in self.rear_axles.iter().enumerate() {
+            a.validate(i, &xs)?;
+            xs.push(a.x_m);
+        }
         check_range(
             "truck.curb_cog_x_m",
             self.curb_cog_x_m,
             0.0,
-            self.wheelbase_m,
+            self.rear_load_x_m(),
         )?;
         check_positive("truck.curb_cog_height_m", self.curb_cog_height_m)?;
         // a tractor's payload rides on its semitrailer: the platform keys are a rigid's
@@ -373,7 +396,6 @@ impl TruckSpec {
                 4_000.0,
             )?;
         }
-        self.limits.validate()?;
         self.packaging.front.validate_at("truck.packaging.front")?;
         self.packaging.rear.validate_at("truck.packaging.rear")?;
         self.compliance.validate()?;
@@ -389,6 +411,67 @@ impl TruckSpec {
         self.semitrailer
             .as_ref()
             .map_or(self.payload_capacity_kg, |s| s.payload_capacity_kg)
+    }
+
+    /// The rear group, drive axle first (at `wheelbase_m`, `tyres_rear`, permitted
+    /// `limits.rear_axle_kg`), with each axle's share of the group's load.
+    pub fn rear_group(&self) -> Vec<RearAxle> {
+        self.rear_group_lifted(false)
+    }
+
+    /// [`TruckSpec::rear_group`] with every liftable axle lifted (`lift = true`): the lifted
+    /// axles' shares go to the others.
+    pub fn rear_group_lifted(&self, lift: bool) -> Vec<RearAxle> {
+        let mut v = vec![RearAxle {
+            x_m: self.wheelbase_m,
+            tyres: self.tyres_rear,
+            driven: true,
+            liftable: false,
+            permitted_kg: self.limits.rear_axle_kg,
+            share: 1.0,
+        }];
+        if self.rear_axles.is_empty() {
+            return v;
+        }
+        v.extend(self.rear_axles.iter().map(|a| RearAxle {
+            x_m: a.x_m,
+            tyres: a.tyres,
+            driven: a.driven,
+            liftable: a.liftable,
+            permitted_kg: a.permitted_kg,
+            share: 0.0,
+        }));
+        let permitted: Vec<f64> = v.iter().map(|a| a.permitted_kg).collect();
+        let lifted: Vec<bool> = v.iter().map(|a| lift && a.liftable).collect();
+        for (a, s) in v
+            .iter_mut()
+            .zip(rear_group::load_shares(&permitted, &lifted))
+        {
+            a.share = s;
+        }
+        v
+    }
+
+    /// Whether the rear group has a liftable axle.
+    pub fn has_liftable_axle(&self) -> bool {
+        self.rear_axles.iter().any(|a| a.liftable)
+    }
+
+    /// Load centre of the rear group behind the front axle \[m\] (the rigid's statics use it
+    /// for the wheelbase): `wheelbase_m` for a 4x2.
+    pub fn rear_load_x_m(&self) -> f64 {
+        if self.rear_axles.is_empty() {
+            return self.wheelbase_m;
+        }
+        let g = self.rear_group();
+        let x: Vec<f64> = g.iter().map(|a| a.x_m).collect();
+        let s: Vec<f64> = g.iter().map(|a| a.share).collect();
+        rear_group::load_centre_m(&x, &s)
+    }
+
+    /// Number of tyres on the rear group's axles (`tyres_rear` for a 4x2).
+    pub fn tyres_rear_group(&self) -> u32 {
+        self.tyres_rear + self.rear_axles.iter().map(|a| a.tyres).sum::<u32>()
     }
 
     /// Number of tyres on the semitrailer (0 without one).
@@ -450,7 +533,7 @@ impl TruckSpec {
                     }
                     None => {
                         let rear =
-                            (m1 * G * self.curb_cog_x_m + tr.kingpin_n * xk) / self.wheelbase_m;
+                            (m1 * G * self.curb_cog_x_m + tr.kingpin_n * xk) / self.rear_load_x_m();
                         (m1 * G + tr.kingpin_n - rear, rear, tr.axles_n)
                     }
                 };
@@ -474,7 +557,7 @@ impl TruckSpec {
         let h = (self.curb_mass_kg * self.curb_cog_height_m
             + payload_kg * self.payload_cog_height_m)
             / m;
-        let rear = m * G * x / self.wheelbase_m;
+        let rear = m * G * x / self.rear_load_x_m();
         AxleLoads {
             mass_kg: m,
             cog_x_m: x,
@@ -519,7 +602,9 @@ pub struct AxleLoads {
     pub cog_height_m: f64,
     /// Front (steer) axle load \[N\].
     pub front_n: f64,
-    /// Rear (drive) axle load \[N\] (with a semitrailer: including the kingpin's share).
+    /// Rear (drive) axle load \[N\] (with a semitrailer: including the kingpin's share); with
+    /// further rear axles the whole rear group's load (split by [`TruckSpec::rear_group`]'s
+    /// shares).
     pub rear_n: f64,
     /// Semitrailer axle-group load \[N\] (0 without one).
     pub trailer_n: f64,
