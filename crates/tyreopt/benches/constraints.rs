@@ -57,6 +57,7 @@ fn all_three(
         load_transfer: true,
         required_grade_pct: 18.0,
         semitrailer: None,
+        driven_share: 1.0,
     })
     .unwrap();
     let h = handling(&HandlingParams {

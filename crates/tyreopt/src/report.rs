@@ -254,8 +254,17 @@ pub struct HandlingReport {
     pub margin_deg_per_g: f64,
     /// Front axle cornering stiffness [N/rad].
     pub c_front_n_per_rad: f64,
-    /// Rear axle cornering stiffness [N/rad].
+    /// Rear axle cornering stiffness [N/rad] (a rear group's: the sum over its axles).
     pub c_rear_n_per_rad: f64,
+    /// A rear group's stiffness-weighted centre behind the front axle, L_c \[m\] (the
+    /// wheelbase the understeer gradient uses); absent for a single rear axle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rear_centroid_m: Option<f64>,
+    /// A rear group's equivalent wheelbase L_eq = L_c + σ²/L_c·(1 + C_r/C_f) \[m\]: the
+    /// wheelbase of the two-axle vehicle that needs the same low-speed steer (docs/MULTI-AXLE.md
+    /// §9); absent for a single rear axle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equivalent_wheelbase_m: Option<f64>,
 }
 
 impl std::ops::Deref for HandlingReport {
@@ -296,6 +305,11 @@ pub struct Constraints {
     /// Longitudinal on a wet road (information: grip of the drive tyre's life-average tread;
     /// the requirement applies to `startability`).
     pub startability_wet: StartabilityResult,
+    /// With a liftable tag axle: startability on the mission's surface with the tag lifted
+    /// ("traction help": the drive axle takes the tag's load; information, the requirement
+    /// applies to `startability`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub startability_tag_lifted: Option<StartabilityResult>,
     /// Lateral.
     pub handling: HandlingReport,
     /// Vertical.
@@ -306,7 +320,8 @@ pub struct Constraints {
 /// of equal loads).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct AxleReport {
-    /// `steer`, `drive` or `trailer` (VECTO's VehicleNonDriven / VehicleDriven / Trailer).
+    /// `steer`, `drive`, `tag` or `trailer` (VECTO's VehicleNonDriven / VehicleDriven /
+    /// VehicleNonDriven / Trailer); a rear group lists each of its axles.
     pub position: String,
     /// `rigid`, `tractor` or `semitrailer`.
     pub unit: String,

@@ -352,6 +352,7 @@ fn start_params(loads_t: (f64, f64), torque_nm: f64) -> StartabilityParams {
         load_transfer: true,
         required_grade_pct: 18.0,
         semitrailer: None,
+        driven_share: 1.0,
     }
 }
 

@@ -247,3 +247,131 @@ fn a_6x4_shares_traction_between_its_drive_axles() {
     let e = &r.energy_kwh;
     assert!(rel(e.engine_positive, e.demand_sum()) < 1e-6);
 }
+
+/// Per-tyre cornering stiffness of the Pacejka-book 315/80 R22.5 curve the research notes use
+/// for their worked examples \[N/rad\] at a tyre load \[N\].
+fn ky_pac315(fz_n: f64) -> f64 {
+    10.289 * 35e3 * (2.0 * (fz_n / (3.3343 * 35e3)).atan()).sin()
+}
+
+/// docs/MULTI-AXLE.md §9's worked examples (front 7.5 t on singles): a 6x4 tandem 1.36 m apart
+/// centred 3.70 m behind the front axle, 9.5 t per axle on twins → L_c 3.70, L_eq 4.16, 3.83
+/// with C_f → ∞; a 6x2, drive 11.5 t twins at 3.70 m and tag 7.5 t singles 1.35 m behind →
+/// 4.22 / 4.59 / 4.32 m. The notes print three decimals and round them to two (3.825 → 3.83),
+/// hence the 6 mm tolerance.
+#[test]
+fn equivalent_wheelbase_matches_the_worked_examples() {
+    use tyreopt::truck::rear_group::equivalent_wheelbase;
+    let cf = 2.0 * ky_pac315(7_500.0 * G / 2.0);
+    let drive = 4.0 * ky_pac315(9_500.0 * G / 4.0);
+    let tandem = [(3.70 - 0.68, drive), (3.70 + 0.68, drive)];
+    let (lc, _, leq) = equivalent_wheelbase(cf, &tandem);
+    let (_, _, inf) = equivalent_wheelbase(f64::INFINITY, &tandem);
+    for (got, want) in [(lc, 3.70), (leq, 4.16), (inf, 3.83)] {
+        assert!((got - want).abs() < 0.006, "6x4: {got} vs {want}");
+    }
+    let tag = [
+        (3.70, 4.0 * ky_pac315(11_500.0 * G / 4.0)),
+        (3.70 + 1.35, 2.0 * ky_pac315(7_500.0 * G / 2.0)),
+    ];
+    let (lc, _, leq) = equivalent_wheelbase(cf, &tag);
+    let (_, _, inf) = equivalent_wheelbase(f64::INFINITY, &tag);
+    for (got, want) in [(lc, 4.22), (leq, 4.59), (inf, 4.32)] {
+        assert!((got - want).abs() < 0.006, "6x2: {got} vs {want}");
+    }
+}
+
+#[test]
+fn the_tag_tractor_reports_its_equivalent_wheelbase() {
+    let r = eval(&scenario(tag_tractor(), 19_300.0));
+    let h = &r.constraints.handling;
+    let (lc, leq) = (
+        h.rear_centroid_m.unwrap(),
+        h.equivalent_wheelbase_m.unwrap(),
+    );
+    // the centre lies between the axles, nearer the stiffer twin drive axle than the middle
+    assert!(lc > 3.70 && lc < 0.5 * (3.70 + 5.05), "{lc}");
+    // L_eq − L_c = σ²/L_c·(1 + C_r/C_f), σ² of two axles = C_d·C_t·s²/C_r²: with the report's
+    // own C_f and C_r, σ² must lie in (0, s²/4]
+    let ratio = (leq - lc) * lc / (1.0 + h.c_rear_n_per_rad / h.c_front_n_per_rad);
+    assert!(
+        ratio > 0.0 && ratio <= 1.35f64.powi(2) / 4.0 + 1e-12,
+        "{ratio}"
+    );
+    // a 4x2 reports neither
+    let r = eval(&scenario(
+        tyreopt::scenario::embedded_vehicle("rigid-18t").unwrap(),
+        10_000.0,
+    ));
+    assert!(r.constraints.handling.equivalent_wheelbase_m.is_none());
+    let j = serde_json::to_value(&r.constraints.handling).unwrap();
+    assert!(j.get("equivalent_wheelbase_m").is_none());
+}
+
+/// Traction-limited start without load transfer and with a constant μ: the balance
+/// μ·s·W·cos α·a/L = f·W·cos α + W·sin α gives tan α = μ·s·a/L − f in closed form, s the driven
+/// share of the rear load (1 for a 4x2, a 6x2's drive share; 1 again with the tag lifted).
+#[test]
+fn startability_takes_only_the_driven_share() {
+    use tyreopt::constraints::{StartabilityParams, startability};
+    use tyreopt::tyre::stiffness::{FrictionParams, Surface};
+    let (mu, f, a, l) = (0.3, 0.008, 2.4, 4.23);
+    for s in [1.0, 11.5 / 19.0] {
+        let p = StartabilityParams {
+            mass_kg: 18_000.0,
+            cog_x_from_front_m: a,
+            cog_height_m: 1.2,
+            wheelbase_m: l,
+            engine_launch_torque_nm: 1e6,
+            first_gear_ratio: 14.93,
+            final_drive_ratio: 2.64,
+            driveline_efficiency: 0.95,
+            wheel_radius_m: 0.49,
+            rrc_front: f,
+            rrc_rear: f,
+            rear_tyre_count: 4,
+            rear_groove_mm: 10.0,
+            surface: Surface::Dry,
+            friction: FrictionParams {
+                load_sensitivity: 0.0,
+                mu0_dry: mu,
+                ..FrictionParams::default()
+            },
+            load_transfer: false,
+            required_grade_pct: 10.0,
+            semitrailer: None,
+            driven_share: s,
+        };
+        let r = startability(&p).unwrap();
+        let want = (mu * s * a / l - f) * 100.0;
+        assert!(
+            (r.max_grade_pct - want).abs() < 1e-6,
+            "s = {s}: {} vs {want}",
+            r.max_grade_pct
+        );
+    }
+}
+
+#[test]
+fn lifting_the_tag_helps_the_start_and_the_full_tractor_keeps_its_limits() {
+    let t = tag_tractor();
+    let cap = t.payload_capacity();
+    let r = eval(&scenario(t, cap));
+    let c = &r.constraints;
+    let lifted = c.startability_tag_lifted.as_ref().unwrap();
+    assert!(lifted.max_grade_pct > c.startability.max_grade_pct);
+    assert!(lifted.rear_axle_load_n > c.startability.rear_axle_load_n);
+    // fully loaded (40 t) every axle is within its permitted load, the tag checked too
+    assert_eq!(c.limits.rear_axles.len(), 1);
+    assert!(c.limits.front.axle_load_kg.ok && c.limits.rear.axle_load_kg.ok);
+    assert!(c.limits.rear_axles[0].axle_load_kg.ok);
+    assert!(c.limits.trailer.as_ref().unwrap().axle_load_kg.ok);
+    assert!(c.limits.gross_mass_kg.ok);
+    // the drive axle is checked with its share, not the group's load
+    assert!(rel(c.limits.rear.axle_load_kg.value, r.axles[1].load_kg) < 1e-9);
+    // without a liftable axle there is no lifted start
+    let mut fixed = tag_tractor();
+    fixed.rear_axles[0].liftable = false;
+    let r = eval(&scenario(fixed, 19_300.0));
+    assert!(r.constraints.startability_tag_lifted.is_none());
+}

@@ -100,6 +100,10 @@ pub struct LimitsResult {
     /// A semitrailer's axle group (absent without one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trailer: Option<AxleLimits>,
+    /// The rear group's further axles (tag, second drive axle), in `truck.rear_axles` order
+    /// (empty for a 4x2).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rear_axles: Vec<AxleLimits>,
     /// Gross mass against the GVW \[kg\].
     pub gross_mass_kg: Check,
     /// Every limit holds.
@@ -151,6 +155,7 @@ pub fn limits(
         front,
         rear,
         trailer: None,
+        rear_axles: Vec::new(),
         gross_mass_kg: gross,
     }
 }
@@ -169,6 +174,18 @@ pub fn limits_with_trailer(
     r.ok = r.ok && t.ok;
     r.trailer = Some(t);
     r
+}
+
+impl LimitsResult {
+    /// Add the rear group's further axles, checked at the mission's top speed \[km/h\].
+    pub fn with_rear_axles(mut self, axles: &[AxleLimitParams<'_>], top_speed_kmh: f64) -> Self {
+        self.rear_axles = axles
+            .iter()
+            .map(|a| axle_limits(a, top_speed_kmh))
+            .collect();
+        self.ok = self.ok && self.rear_axles.iter().all(|a| a.ok);
+        self
+    }
 }
 
 impl AxleLimits {
@@ -232,6 +249,9 @@ impl LimitsResult {
         let mut v = Vec::new();
         self.front.violations("front", &mut v);
         self.rear.violations("rear", &mut v);
+        for (i, a) in self.rear_axles.iter().enumerate() {
+            a.violations(&format!("rear axle {}", i + 2), &mut v);
+        }
         if let Some(t) = &self.trailer {
             t.violations("trailer", &mut v);
         }

@@ -41,6 +41,12 @@
 //! so the drive axle gains load through the fifth wheel uphill. Grades where the steer axle
 //! would lift count as not startable.
 //!
+//! **Rear axle groups** (docs/MULTI-AXLE.md §9): the rear group's load `Fz_r` acts at its load
+//! centre (`wheelbase_m`) and is shared by fixed ratios, so only the driven axles' part,
+//! `driven_share·Fz_r`, gives traction: `μ(driven_share·Fz_r/n_driven)·driven_share·Fz_r`. A
+//! 6x2's tag axle takes its share off the drive axle; lifting it gives the drive axle the
+//! whole group's load again (`driven_share = 1`, the load centre at the drive axle).
+//!
 //! The largest grade is the first sign change of the surplus `traction − resistance` when α
 //! rises from 0, found by a scan of [`SCAN_STEPS`] steps over [0, α_hi] and bisection to
 //! 1e-10 rad; α_hi = 60° or just below the angle where the front axle would lift
@@ -106,6 +112,16 @@ pub struct StartabilityParams {
     /// A semitrailer on the fifth wheel (then `mass_kg` and the CoG are the tractor's own).
     #[serde(default)]
     pub semitrailer: Option<SemitrailerStart>,
+    /// Share of the rear axle load that sits on driven axles [-], in (0, 1]: 1 for a 4x2 or a
+    /// 6x4, a 6x2's drive-axle share of its rear group (the tag axle's part takes no traction;
+    /// 1 again with the tag lifted). `wheelbase_m` is then the rear group's load centre and
+    /// `rear_tyre_count` the driven axles' tyres.
+    #[serde(default = "all_driven")]
+    pub driven_share: f64,
+}
+
+fn all_driven() -> f64 {
+    1.0
 }
 
 /// The semitrailer of a tractor-semitrailer start (module docs).
@@ -197,7 +213,8 @@ pub struct StartabilityResult {
     pub engine_force_n: f64,
     /// Friction-limited traction at the maximum grade \[N\].
     pub friction_force_n: f64,
-    /// Rear (driven) axle load normal to the road at the maximum grade \[N\].
+    /// Driven axles' load normal to the road at the maximum grade \[N\] (a 6x2's drive axle
+    /// without its tag's share).
     pub rear_axle_load_n: f64,
     /// True when the grade was not bounded inside the search interval and is reported at its
     /// upper end (60° or front-axle lift).
@@ -248,6 +265,12 @@ impl StartabilityParams {
         }
         check_non_negative("startability.rear_groove_mm", self.rear_groove_mm)?;
         check_non_negative("startability.required_grade_pct", self.required_grade_pct)?;
+        if !(self.driven_share > 0.0 && self.driven_share <= 1.0) {
+            return Err(Error::invalid(
+                "startability.driven_share",
+                format!("must be in (0, 1], got {}", self.driven_share),
+            ));
+        }
         if let Some(t) = &self.semitrailer {
             t.validate()?;
         }
@@ -290,9 +313,10 @@ impl StartabilityParams {
     }
 
     fn friction_force_n(&self, rear_n: f64) -> f64 {
-        let per_tyre = rear_n / f64::from(self.rear_tyre_count);
+        let driven_n = self.driven_share * rear_n;
+        let per_tyre = driven_n / f64::from(self.rear_tyre_count);
         peak_friction_unchecked(per_tyre, self.rear_groove_mm, self.surface, &self.friction)
-            * rear_n
+            * driven_n
     }
 
     /// Traction surplus [N] at `alpha_rad`: min(engine, friction) − resistance.
@@ -339,7 +363,7 @@ pub fn startability(p: &StartabilityParams) -> Result<StartabilityResult> {
             ok: max_grade_pct >= p.required_grade_pct && p.surplus_n(0.0) >= 0.0,
             engine_force_n: engine,
             friction_force_n: friction,
-            rear_axle_load_n: rear,
+            rear_axle_load_n: p.driven_share * rear,
             capped,
         }
     };
@@ -408,6 +432,7 @@ mod tests {
             load_transfer: false,
             required_grade_pct: 20.0,
             semitrailer: None,
+            driven_share: 1.0,
         }
     }
 

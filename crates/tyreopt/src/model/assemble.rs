@@ -39,11 +39,14 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         }),
         _ => None,
     };
+    // A rear group acts at its load centre; only its driven axles' share gives traction.
+    let group = t.rear_group();
+    let driven_tyres: u32 = group.iter().filter(|a| a.driven).map(|a| a.tyres).sum();
     let sp = StartabilityParams {
         mass_kg: loads.tractor_mass_kg(),
         cog_x_from_front_m: loads.cog_x_m,
         cog_height_m: loads.cog_height_m,
-        wheelbase_m: t.wheelbase_m,
+        wheelbase_m: t.rear_load_x_m(),
         engine_launch_torque_nm: c.launch_torque_nm,
         first_gear_ratio: pt.gear_ratios[0],
         final_drive_ratio: pt.final_drive_ratio,
@@ -51,15 +54,28 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         wheel_radius_m: rear_geom.rolling_radius_m,
         rrc_front: p.drive.front.rrc.at(0.0),
         rrc_rear: p.drive.rear.rrc.at(0.0),
-        rear_tyre_count: t.tyres_rear,
+        rear_tyre_count: driven_tyres,
         rear_groove_mm: rear_geom.groove_mm,
         surface: m.surface,
         friction: wet_grip_scaled(&fit.rear),
         load_transfer: true,
         required_grade_pct: req.startability_grade_pct,
         semitrailer,
+        driven_share: crate::truck::rear_group::driven_share(&group),
     };
     let st = startability(&sp)?;
+    let st_lifted = if t.has_liftable_axle() {
+        let lifted = t.rear_group_lifted(true);
+        let x: Vec<f64> = lifted.iter().map(|a| a.x_m).collect();
+        let s: Vec<f64> = lifted.iter().map(|a| a.share).collect();
+        Some(startability(&StartabilityParams {
+            wheelbase_m: crate::truck::rear_group::load_centre_m(&x, &s),
+            driven_share: crate::truck::rear_group::driven_share(&lifted),
+            ..sp.clone()
+        })?)
+    } else {
+        None
+    };
     let st_wet = if m.surface == crate::tyre::stiffness::Surface::Wet {
         st.clone()
     } else {
@@ -69,21 +85,32 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         })?
     };
 
-    // Handling (eq 31) from the axles' cornering stiffness at their loads.
+    // Handling (eq 31) from the axles' cornering stiffness at their loads; a rear group enters
+    // through its stiffness-weighted centre L_c and total stiffness (docs/MULTI-AXLE.md §9).
     let cf = p.front.cornering_stiffness_n_per_rad;
-    let cr = p.rear.cornering_stiffness_n_per_rad;
+    let group_c: Vec<(f64, f64)> = p
+        .rear_group
+        .iter()
+        .map(|g| (g.axle.x_m, g.prepared.cornering_stiffness_n_per_rad))
+        .collect();
+    let leq =
+        (!group_c.is_empty()).then(|| crate::truck::rear_group::equivalent_wheelbase(cf, &group_c));
+    let (cr, wheelbase_h) = match leq {
+        Some((lc, _, _)) => (group_c.iter().map(|(_, c)| c).sum(), lc),
+        None => (p.rear.cornering_stiffness_n_per_rad, t.wheelbase_m),
+    };
     // A tractor's understeer takes its axle loads with the kingpin's share (docs/MULTI-AXLE.md
     // §2.3: W_F/C_f − W_R/C_r): the mass on its axles and its centre.
     let (h_mass, h_cog) = if t.semitrailer.is_some() {
         let w = loads.front_n + loads.rear_n;
-        (w / crate::units::G, loads.rear_n / w * t.wheelbase_m)
+        (w / crate::units::G, loads.rear_n / w * t.rear_load_x_m())
     } else {
         (loads.mass_kg, loads.cog_x_m)
     };
     let h = handling(&HandlingParams {
         mass_kg: h_mass,
         cog_x_from_front_m: h_cog,
-        wheelbase_m: t.wheelbase_m,
+        wheelbase_m: wheelbase_h,
         front_axle_cornering_stiffness_n_per_rad: cf,
         rear_axle_cornering_stiffness_n_per_rad: cr,
         compliance: Compliance {
@@ -103,7 +130,9 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
     let r = &t.ride;
     let cab_seat = cab_seat_params(&r.cab_seat);
     let front = front_axle(r, p.front.vertical_stiffness_n_per_m, t.tyres_front);
-    let rear = rear_axle(r, p.rear.vertical_stiffness_n_per_m, t.tyres_rear);
+    // a rear group rides as one axle with all its tyres at its load centre
+    let rear = rear_axle(r, p.rear.vertical_stiffness_n_per_m, t.tyres_rear_group());
+    let ride_wheelbase_m = t.rear_load_x_m();
     let model = match r.model {
         RideModelKind::Quarter => RideModel::Quarter(QuarterTruckParams {
             cab_seat,
@@ -119,20 +148,20 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
             let (body, x) = half_truck_body(
                 loads.front_n,
                 loads.rear_n,
-                t.wheelbase_m,
+                ride_wheelbase_m,
                 r.front_axle_mass_kg,
                 r.rear_axle_mass_kg,
                 &cab_seat,
                 r.cab_x_from_front_m,
             )?;
-            let rg = r.body_pitch_radius_fraction * t.wheelbase_m;
+            let rg = r.body_pitch_radius_fraction * ride_wheelbase_m;
             RideModel::Half(HalfTruckParams {
                 cab_seat,
                 body_mass_kg: body,
                 body_cog_x_from_front_m: x,
                 body_pitch_inertia_kg_m2: body * rg * rg,
                 cab_x_from_front_m: r.cab_x_from_front_m,
-                wheelbase_m: t.wheelbase_m,
+                wheelbase_m: ride_wheelbase_m,
                 front,
                 rear,
             })
@@ -164,14 +193,31 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         &t.packaging.front,
         p.front.n_tyres >= 4,
     );
+    // With a rear group the drive axle carries its share; the further axles are checked too.
+    let drive_n = p.rear_group.first().map_or(loads.rear_n, |g| g.load_n);
     let rear_lim = axle_limit_params(
         &fit.rear,
         &p.rear,
-        loads.rear_n / crate::units::G,
+        drive_n / crate::units::G,
         t.limits.rear_axle_kg,
         &t.packaging.rear,
         p.rear.n_tyres >= 4,
     );
+    let extra_lim: Vec<AxleLimitParams<'_>> = p
+        .rear_group
+        .iter()
+        .skip(1)
+        .map(|g| {
+            axle_limit_params(
+                &fit.rear,
+                &g.prepared,
+                g.load_n / crate::units::G,
+                g.axle.permitted_kg,
+                &t.packaging.rear,
+                g.axle.tyres >= 4,
+            )
+        })
+        .collect();
     let trailer_env = Envelope::default();
     let lim = match (&t.semitrailer, &p.trailer) {
         (Some(st), Some(a)) => crate::constraints::limits::limits_with_trailer(
@@ -196,7 +242,8 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
             t.limits.gross_kg,
             top_speed_kmh,
         ),
-    };
+    }
+    .with_rear_axles(&extra_lim, top_speed_kmh);
 
     let margin_h = (h.k_us_deg_per_g - req.handling_min_deg_per_g)
         .min(req.handling_max_deg_per_g - h.k_us_deg_per_g);
@@ -204,11 +251,14 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         limits: lim,
         startability: st,
         startability_wet: st_wet,
+        startability_tag_lifted: st_lifted,
         handling: HandlingReport {
             result: h,
             margin_deg_per_g: margin_h,
             c_front_n_per_rad: cf,
             c_rear_n_per_rad: cr,
+            rear_centroid_m: leq.map(|l| l.0),
+            equivalent_wheelbase_m: leq.map(|l| l.2),
         },
         ride: RideReport {
             margin_m_s2: rd.limit_m_s2 - rd.aw_rms_m_s2,
