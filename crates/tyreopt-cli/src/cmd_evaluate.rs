@@ -251,6 +251,16 @@ pub fn summary(r: &tyreopt::Report, width: usize) -> String {
             ok(st.ok)
         ),
     ));
+    if let Some(l) = &c.startability_tag_lifted {
+        items.push((
+            "",
+            format!(
+                "with the tag axle lifted (traction help): {} %, drive axle {} kg at that grade (a temporary overload, not checked against its permitted load)",
+                fixed(l.max_grade_pct, 1),
+                grouped(l.rear_axle_load_n / tyreopt::units::G)
+            ),
+        ));
+    }
     let hd = &c.handling;
     items.push((
         "Handling",
@@ -265,6 +275,16 @@ pub fn summary(r: &tyreopt::Report, width: usize) -> String {
             grouped(hd.c_rear_n_per_rad / 1000.0)
         ),
     ));
+    if let (Some(lc), Some(leq)) = (hd.rear_centroid_m, hd.equivalent_wheelbase_m) {
+        items.push((
+            "",
+            format!(
+                "rear group: stiffness centre L_c {} m, equivalent wheelbase L_eq {} m",
+                fixed(lc, 2),
+                fixed(leq, 2)
+            ),
+        ));
+    }
     let rd = &c.ride;
     let modes: Vec<String> = rd
         .natural_frequencies_hz

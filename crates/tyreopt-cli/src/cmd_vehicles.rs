@@ -17,7 +17,7 @@ pub struct VehiclesArgs {
 /// One axle group of a listed vehicle.
 #[derive(Serialize, Debug)]
 struct GroupRow {
-    /// `steer`, `drive` or `trailer`.
+    /// `steer`, `drive`, `tag` or `trailer`.
     position: &'static str,
     /// `rigid`, `tractor` or `semitrailer`.
     unit: &'static str,
@@ -27,6 +27,10 @@ struct GroupRow {
     load_full_kg: f64,
     /// Technically permitted load of the group [kg].
     permitted_kg: f64,
+    /// The truck's axles: position behind the front axle [m] (absent for the semitrailer's
+    /// group).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x_m: Option<f64>,
 }
 
 /// One listed vehicle.
@@ -53,24 +57,27 @@ fn row(vehicle: &'static str, t: &TruckSpec) -> VehicleRow {
     } else {
         "rigid"
     };
-    let mut groups = vec![
-        GroupRow {
-            position: "steer",
+    let mut groups = vec![GroupRow {
+        position: "steer",
+        unit,
+        axles: 1,
+        tyres: t.tyres_front,
+        load_full_kg: l.front_n / G,
+        permitted_kg: t.limits.front_axle_kg,
+        x_m: Some(0.0),
+    }];
+    // the rear group axle by axle: the drive axle, then a tag or second drive axle
+    for a in t.rear_group() {
+        groups.push(GroupRow {
+            position: a.position(),
             unit,
             axles: 1,
-            tyres: t.tyres_front,
-            load_full_kg: l.front_n / G,
-            permitted_kg: t.limits.front_axle_kg,
-        },
-        GroupRow {
-            position: "drive",
-            unit,
-            axles: 1,
-            tyres: t.tyres_rear,
-            load_full_kg: l.rear_n / G,
-            permitted_kg: t.limits.rear_axle_kg,
-        },
-    ];
+            tyres: a.tyres,
+            load_full_kg: a.share * l.rear_n / G,
+            permitted_kg: a.permitted_kg,
+            x_m: Some(a.x_m),
+        });
+    }
     let mut curb = t.curb_mass_kg;
     if let Some(s) = &t.semitrailer {
         curb += s.curb_mass_kg;
@@ -81,6 +88,7 @@ fn row(vehicle: &'static str, t: &TruckSpec) -> VehicleRow {
             tyres: s.tyres(),
             load_full_kg: l.trailer_n / G,
             permitted_kg: s.permitted_group_kg,
+            x_m: None,
         });
     }
     VehicleRow {
@@ -114,8 +122,9 @@ pub fn run(a: &VehiclesArgs) -> Result<()> {
                     r.gross_permitted_kg
                 ));
                 for g in &r.axle_groups {
+                    let at = g.x_m.map_or(String::new(), |x| format!(" at {x:.2} m"));
                     s.push_str(&format!(
-                        "  {:<7} {:<11} {} axle(s), {:>2} tyres, {:>6.0} kg at full load (permitted {:.0} kg)\n",
+                        "  {:<7} {:<11} {} axle(s), {:>2} tyres, {:>6.0} kg at full load (permitted {:.0} kg){at}\n",
                         g.position, g.unit, g.axles, g.tyres, g.load_full_kg, g.permitted_kg
                     ));
                 }

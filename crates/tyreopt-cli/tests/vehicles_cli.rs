@@ -35,7 +35,7 @@ fn vehicles_lists_axle_groups_whose_loads_add_up() {
     assert!((sum - t["gross_full_kg"].as_f64().unwrap()).abs() < 1e-6);
     assert!((t["gross_full_kg"].as_f64().unwrap() - 40_000.0).abs() < 1e-6);
     // every embedded vehicle is within its own limits fully loaded
-    assert_eq!(a.len(), 3);
+    assert_eq!(a.len(), 4);
     for v in a {
         assert!(v["gross_full_kg"].as_f64().unwrap() <= v["gross_permitted_kg"].as_f64().unwrap());
         for g in v["axle_groups"].as_array().unwrap() {
@@ -90,6 +90,56 @@ fn evaluate_a_tractor_semitrailer_with_a_trailer_tyre() {
     // the thesis's 315/70 R22.5 at 800 kPa cannot carry 3.6 t per trailer tyre
     let v = r["violations"].to_string();
     assert!(v.contains("trailer tyre load"), "{v}");
+}
+
+/// The 6x2 tractor lists its tag axle as its own group: the rear group's two axles share
+/// its load 11.5 : 7.5 (their permitted loads), and every group's load adds up to 40 t.
+#[test]
+fn vehicles_lists_the_6x2_tractor_with_its_tag_axle() {
+    let v = json(&["vehicles", "--format", "json"]);
+    let t = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["vehicle"] == "tractor-6x2-tag-semitrailer")
+        .unwrap()
+        .clone();
+    let g = t["axle_groups"].as_array().unwrap();
+    let pos: Vec<&str> = g.iter().map(|x| x["position"].as_str().unwrap()).collect();
+    assert_eq!(pos, ["steer", "drive", "tag", "trailer"]);
+    let load = |i: usize| g[i]["load_full_kg"].as_f64().unwrap();
+    assert!((load(1) / load(2) - 11.5 / 7.5).abs() < 1e-9);
+    assert_eq!(g[2]["tyres"], 2);
+    assert!((g[2]["x_m"].as_f64().unwrap() - 5.05).abs() < 1e-12);
+    let sum: f64 = (0..4).map(load).sum();
+    assert!((sum - 40_000.0).abs() < 1e-6);
+    let text = String::from_utf8(run(&["vehicles"]).stdout).unwrap();
+    assert!(text.contains("tractor-6x2-tag-semitrailer"), "{text}");
+    assert!(text.contains("tag     tractor"), "{text}");
+}
+
+/// `evaluate --vehicle` runs the 6x2: four position rows, the tag's tyres costed.
+#[test]
+fn evaluate_the_6x2_tractor() {
+    let r = json(&[
+        "evaluate",
+        "--vehicle",
+        "tractor-6x2-tag-semitrailer",
+        "--step-m",
+        "100",
+        "--json",
+    ]);
+    let a = r["axles"].as_array().unwrap();
+    let pos: Vec<&str> = a.iter().map(|x| x["position"].as_str().unwrap()).collect();
+    assert_eq!(pos, ["steer", "drive", "tag", "trailer"]);
+    assert!(a[2]["tyre_cost_per_100km"].as_f64().unwrap() > 0.0);
+    let h = &r["constraints"]["handling"];
+    assert!(h["equivalent_wheelbase_m"].as_f64().unwrap() > h["rear_centroid_m"].as_f64().unwrap());
+    assert!(
+        r["constraints"]["startability_tag_lifted"]["max_grade_pct"]
+            .as_f64()
+            .is_some()
+    );
 }
 
 #[test]

@@ -372,7 +372,8 @@ pub struct Subject {
     pub mass_kg: f64,
     /// Static front axle load \[kg\].
     pub front_axle_kg: f64,
-    /// Static rear axle load \[kg\].
+    /// Static rear axle load \[kg\] (with further rear axles: the whole rear group's; `axles[]`
+    /// splits it).
     pub rear_axle_kg: f64,
     /// Front tyre's new tread depth \[mm\].
     pub tread_depth_mm: f64,

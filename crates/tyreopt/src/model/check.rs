@@ -58,7 +58,12 @@ impl Compiled {
         };
         Ok([
             axle("front", self.loads.front_n, t.tyres_front),
-            axle("rear", self.loads.rear_n, t.tyres_rear),
+            // with a rear group: the drive axle's share of it
+            axle(
+                "rear",
+                self.loads.rear_n * t.rear_group()[0].share,
+                t.tyres_rear,
+            ),
         ])
     }
 }

@@ -838,10 +838,16 @@ struct Slot<'a> {
 }
 
 impl Slot<'_> {
-    fn load_n(&self, l: &crate::truck::AxleLoads) -> f64 {
+    fn load_n(&self, t: &crate::truck::TruckSpec, l: &crate::truck::AxleLoads) -> f64 {
         match self.position {
             Position::Steer => l.front_n,
-            Position::Drive => l.rear_n,
+            // a rear group: the most loaded tyre of its axles, as if on the drive axle
+            Position::Drive if t.rear_axles.is_empty() => l.rear_n,
+            Position::Drive => t
+                .rear_group()
+                .iter()
+                .map(|a| l.rear_n * a.share * f64::from(t.tyres_rear) / f64::from(a.tyres))
+                .fold(0.0, f64::max),
             Position::Trailer => l.trailer_n,
         }
     }
@@ -905,8 +911,9 @@ pub fn buildable_at(
     let m0 = t
         .curb_tyre_mass_kg
         .unwrap_or(crate::model::DEFAULT_CURB_TYRE_MASS_KG);
-    let per_tyre_kg =
-        |s: &Slot, l: &crate::truck::AxleLoads| s.load_n(l) / crate::units::G / f64::from(s.tyres);
+    let per_tyre_kg = |s: &Slot, l: &crate::truck::AxleLoads| {
+        s.load_n(t, l) / crate::units::G / f64::from(s.tyres)
+    };
     let li_of = |s: &Slot, r: &crate::tyre::rating::SizeRating| {
         if s.twin {
             r.load_index.dual.unwrap_or(r.load_index.single)
