@@ -139,7 +139,7 @@ pub fn driven_share(axles: &[RearAxle]) -> f64 {
 /// Steady-state equivalent wheelbase of a rigid frame with one front axle of cornering
 /// stiffness `c_front` \[N/rad\] and rear axles at `(x_m, c_n_per_rad)` (position behind the front
 /// axle \[m\], axle cornering stiffness \[N/rad\]), linear single-track theory (docs/MULTI-AXLE.md
-/// §4a):
+/// §9):
 ///
 /// ```text
 /// C_r = Σ C_i,  L_c = Σ C_i·x_i / C_r,  σ² = Σ C_i·(x_i − L_c)² / C_r
