@@ -106,7 +106,8 @@ fn a_tag_axle_takes_load_off_the_drive_axle() {
 
 #[test]
 fn invalid_rear_axles_are_one_line_errors_naming_the_key() {
-    let cases: [(&str, Box<dyn Fn(&mut RearAxleSpec)>); 5] = [
+    type Edit = Box<dyn Fn(&mut RearAxleSpec)>;
+    let cases: [(&str, Edit); 5] = [
         (
             "truck.rear_axles[0].x_m: must be > 0, got -1",
             Box::new(|a| a.x_m = -1.0),
