@@ -3,7 +3,7 @@
 //!
 //! The drive loop knows three position groups (steer, drive, free-rolling). A 6x4's two drive
 //! axles share its drive slot, a tag axle shares the free-rolling slot with the semitrailer;
-//! [`super::prepare`] builds each slot so that its rolling resistance is exactly the sum of its
+//! [`crate::model::Compiled::prepare`] builds each slot so that its rolling resistance is exactly the sum of its
 //! axles'. The loop's speed trace, and so each cell's wheel force, does not depend on how the
 //! axles are grouped (a backward simulation), so this pass walks the cycle once more and puts
 //! each axle's own shear through its own tyres:
