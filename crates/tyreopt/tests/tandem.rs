@@ -241,10 +241,11 @@ fn a_6x4_shares_traction_between_its_drive_axles() {
     let (d1, d2) = (&r.axles[1], &r.axles[2]);
     assert!(rel(d1.load_kg, d2.load_kg) < 1e-12);
     assert!(rel(d1.load_kg + d2.load_kg, l.rear_n / G) < 1e-9);
-    // equal loads and equal tyres: the traction halves, so the two axles wear alike and
-    // each the same as the loop's drive group
-    assert!(rel(d1.wear_mm_per_100km, d2.wear_mm_per_100km) < 1e-12);
+    // equal loads and equal tyres: the traction halves and the RRC is the same; in curves
+    // the leading axle scrubs more (the frame turns about a point behind the tandem's centre,
+    // docs/MULTI-AXLE.md §9.6), so it wears faster
     assert!(rel(d1.rrc_mean, d2.rrc_mean) < 1e-12);
+    assert!(d1.wear_mm_per_100km > d2.wear_mm_per_100km);
     let e = &r.energy_kwh;
     assert!(rel(e.engine_positive, e.demand_sum()) < 1e-6);
 }
@@ -375,4 +376,57 @@ fn lifting_the_tag_helps_the_start_and_the_full_tractor_keeps_its_limits() {
     fixed.rear_axles[0].liftable = false;
     let r = eval(&scenario(fixed, 19_300.0));
     assert!(r.constraints.startability_tag_lifted.is_none());
+}
+
+/// docs/MULTI-AXLE.md §9.6 against the research notes' rigid 6x4 example (two 9.5 t twin axles
+/// 1.36 m apart, L_c = 3.7 m, front 7.1 t on singles, Pacejka-book stiffnesses): the steer axle
+/// must hold F_y = 9.2 kN at R = 15 m (5.5 kN at 25 m), i.e. 215 J/m (77 J/m) of steer-tyre
+/// energy, on top of 2 350 J/m (850 J/m) scrubbed in the tandem.
+#[test]
+fn tandem_scrub_matches_the_worked_6x4_example() {
+    use tyreopt::truck::rear_group::group_scrub_m2;
+    let cf = 2.0 * ky_pac315(7_100.0 * G / 2.0);
+    let c = 4.0 * ky_pac315(9_500.0 * G / 4.0);
+    let (front, rear) = group_scrub_m2(cf, &[(3.7 - 0.68, c), (3.7 + 0.68, c)]);
+    for (r_m, fy, e_front, e_group) in [
+        (15.0, 9_200.0, 215.0, 2_350.0),
+        (25.0, 5_500.0, 77.0, 850.0),
+    ] {
+        let k2 = 1.0 / (r_m * r_m);
+        // F_y,f = C_f·α_f, E = C·α² summed, α² = scrub·κ²
+        assert!(rel(cf * (front * k2).sqrt(), fy) < 0.01, "R {r_m}: F_y");
+        assert!(
+            rel(cf * front * k2, e_front) < 0.01,
+            "R {r_m}: steer energy"
+        );
+        let e: f64 = rear.iter().map(|s| c * s * k2).sum();
+        assert!(rel(e, e_group) < 0.01, "R {r_m}: {e} J/m");
+    }
+    // a single rear axle does not scrub
+    assert_eq!(group_scrub_m2(cf, &[(3.7, c)]), (0.0, vec![0.0]));
+}
+
+/// The 6x4 built from the 18 t rigid has the 4x2's front load and trace (its tandem is centred
+/// where the drive axle was), so the lateral part of its steer tyres' wear differs from the
+/// 4x2's only by the tandem's scrub couple: larger wherever the mission turns (here the lateral
+/// allowance's curvature), nothing on a straight road without an allowance.
+#[test]
+fn the_tandem_wears_the_steer_tyres_in_curves_only() {
+    let four = tyreopt::scenario::embedded_vehicle("rigid-18t").unwrap();
+    let six = rigid_6x4();
+    let lateral_mm = |t: &TruckSpec, lat: f64| {
+        let mut s = scenario(t.clone(), 10_000.0);
+        s.mission.lateral_accel_rms_m_s2 = lat;
+        let r = eval(&s);
+        let w = r.wear.front_mm_per_100km * r.wear.front_sources.lateral;
+        (r.subject.front_axle_kg, r.distance_km, w)
+    };
+    let (f4, d4, w4) = lateral_mm(&four, 0.5);
+    let (f6, d6, w6) = lateral_mm(&six, 0.5);
+    assert!(rel(f6, f4) < 1e-9 && d6 == d4, "{f6} vs {f4}");
+    // (the allowance's curvature a/v² is small at highway speeds, R ≈ 1 km, so is the scrub)
+    assert!(w6 > w4, "{w6} vs {w4}");
+    let (_, _, w4) = lateral_mm(&four, 0.0);
+    let (_, _, w6) = lateral_mm(&six, 0.0);
+    assert!(w4 == 0.0 && w6 == 0.0, "{w6} vs {w4}");
 }

@@ -190,13 +190,34 @@ impl Compiled {
                 semitrailer_tyres: None,
             });
         }
-        // A rear group: each axle with the drive tyre at its share of the group's load.
+        // A rear group: each axle with the drive tyre at its share of the group's load, and
+        // the group's scrub in curves on its own axles and on the steer axle that holds it
+        // (docs/MULTI-AXLE.md §9.6): the stiffnesses first, then the axles with their scrub.
+        let axles = t.rear_group();
+        let rear_at = |i: usize, load_n: f64, tyres: u32, scrub_m2: f64| {
+            self.prepare_axle(&fitment.rear, load_n, tyres, t.toe_rear(), scrub_m2)
+                .map_err(|e| name_axle(e, &format!("tyre.rear (rear axle {i})"), &fitment.rear))
+        };
+        let mut stiff = Vec::with_capacity(axles.len());
+        for (i, a) in axles.iter().enumerate() {
+            let (p, _) = rear_at(i, a.share * loads.rear_n, a.tyres, 0.0)?;
+            stiff.push((a.x_m, p.cornering_stiffness_n_per_rad));
+        }
+        let (scrub_f, scrub_r) =
+            crate::truck::rear_group::group_scrub_m2(front.cornering_stiffness_n_per_rad, &stiff);
+        let (front, af) = self
+            .prepare_axle(
+                &fitment.front,
+                loads.front_n,
+                t.tyres_front,
+                t.toe_front_deg,
+                scrub_f,
+            )
+            .map_err(|e| name_axle(e, "tyre.front", &fitment.front))?;
         let mut group = Vec::new();
-        for (i, a) in t.rear_group().into_iter().enumerate() {
+        for (i, (a, scrub)) in axles.into_iter().zip(scrub_r).enumerate() {
             let load_n = a.share * loads.rear_n;
-            let (p, d) = self
-                .prepare_axle(&fitment.rear, load_n, a.tyres, t.toe_rear(), 0.0)
-                .map_err(|e| name_axle(e, &format!("tyre.rear (rear axle {i})"), &fitment.rear))?;
+            let (p, d) = rear_at(i, load_n, a.tyres, scrub)?;
             group.push(RearGroupAxle {
                 axle: a,
                 load_n,

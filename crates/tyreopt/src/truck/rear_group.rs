@@ -160,6 +160,31 @@ pub fn equivalent_wheelbase(c_front: f64, rear: &[(f64, f64)]) -> (f64, f64, f64
     (lc, s2, lc + s2 / lc * (1.0 + ratio))
 }
 
+/// Low-speed scrub of a rigid frame's non-steered rear group in a curve of curvature κ, per
+/// axle as the squared slip per κ² \[m²\] (the wear model's `group_scrub_m2`; docs/MULTI-AXLE.md
+/// §9.6). Front axle of stiffness `c_front` \[N/rad\] at 0, rear axles `(x_m, C)` as in
+/// [`equivalent_wheelbase`]; linear theory, a_y → 0:
+///
+/// ```text
+/// x_0 = L_c + σ²/L_c                 zero-slip point of the frame
+/// α_i = (x_i − x_0)·κ                each rear axle's slip   → (x_i − x_0)²
+/// F_y,f = C_r·σ²·κ/L_c,  α_f = F_y,f/C_f   the steer axle holds the group's couple
+///                                    → (C_r·σ²/(L_c·C_f))²
+/// ```
+///
+/// Returns `(front, rear per axle)`; all 0 for a single rear axle. The group's scrub energy per
+/// metre is Σ C_i·α_i² = C_r·σ²·(1 + σ²/L_c²)·κ².
+pub fn group_scrub_m2(c_front: f64, rear: &[(f64, f64)]) -> (f64, Vec<f64>) {
+    let (lc, s2, _) = equivalent_wheelbase(c_front, rear);
+    if rear.len() < 2 || s2 == 0.0 {
+        return (0.0, vec![0.0; rear.len()]);
+    }
+    let cr: f64 = rear.iter().map(|(_, c)| c).sum();
+    let x0 = lc + s2 / lc;
+    let front = (cr * s2 / (lc * c_front)).powi(2);
+    (front, rear.iter().map(|(x, _)| (x - x0).powi(2)).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
