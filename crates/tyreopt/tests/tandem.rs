@@ -42,6 +42,7 @@ fn rigid_6x4() -> TruckSpec {
         tyres: 4,
         driven: true,
         liftable: false,
+        lifted: false,
         permitted_kg: 9_500.0,
     }];
     t
@@ -107,7 +108,7 @@ fn a_tag_axle_takes_load_off_the_drive_axle() {
 #[test]
 fn invalid_rear_axles_are_one_line_errors_naming_the_key() {
     type Edit = Box<dyn Fn(&mut RearAxleSpec)>;
-    let cases: [(&str, Edit); 5] = [
+    let cases: [(&str, Edit); 6] = [
         (
             "truck.rear_axles[0].x_m: must be > 0, got -1",
             Box::new(|a| a.x_m = -1.0),
@@ -117,6 +118,13 @@ fn invalid_rear_axles_are_one_line_errors_naming_the_key() {
         (
             "truck.rear_axles[0].liftable",
             Box::new(|a| a.driven = true),
+        ),
+        (
+            "truck.rear_axles[0].lifted",
+            Box::new(|a| {
+                a.liftable = false;
+                a.lifted = true
+            }),
         ),
         (
             "truck.rear_axles[0].permitted_kg",
@@ -429,4 +437,38 @@ fn the_tandem_wears_the_steer_tyres_in_curves_only() {
     let (_, _, w4) = lateral_mm(&four, 0.0);
     let (_, _, w6) = lateral_mm(&six, 0.0);
     assert!(w4 == 0.0 && w6 == 0.0, "{w6} vs {w4}");
+}
+
+/// A tag axle that runs lifted carries nothing: the tractor is then its 4x2 self — the same
+/// statics bit for bit, the same drive (fuel) and the same steer, drive and trailer results —
+/// and the report says so.
+#[test]
+fn a_lifted_tag_makes_the_tractor_a_4x2() {
+    let mut lifted = tag_tractor();
+    lifted.rear_axles[0].lifted = true;
+    let mut four = tag_tractor();
+    four.rear_axles.clear();
+    for p in [0.0, 12_000.0] {
+        assert_eq!(
+            lifted.axle_loads(p, LoadType::Liquid),
+            four.axle_loads(p, LoadType::Liquid)
+        );
+        let a = eval(&scenario(lifted.clone(), p));
+        let b = eval(&scenario(four.clone(), p));
+        assert_eq!(a.fuel.l_per_100km, b.fuel.l_per_100km);
+        let pos: Vec<&str> = a.axles.iter().map(|x| x.position.as_str()).collect();
+        assert_eq!(pos, ["steer", "drive", "trailer"]);
+        for (x, y) in a.axles.iter().zip(&b.axles) {
+            assert!(rel(x.load_kg, y.load_kg) < 1e-12);
+            assert!(rel(x.rrc_mean, y.rrc_mean) < 1e-9);
+            assert!(rel(x.wear_mm_per_100km, y.wear_mm_per_100km) < 1e-9);
+        }
+        assert!(
+            a.warnings
+                .iter()
+                .any(|w| w.contains("rear_axles[0] runs lifted"))
+        );
+        // already lifted: no second, lifted start
+        assert!(a.constraints.startability_tag_lifted.is_none());
+    }
 }

@@ -193,7 +193,9 @@ impl Compiled {
         // A rear group: each axle with the drive tyre at its share of the group's load, and
         // the group's scrub in curves on its own axles and on the steer axle that holds it
         // (docs/MULTI-AXLE.md §9.6): the stiffnesses first, then the axles with their scrub.
-        let axles = t.rear_group();
+        // a lifted axle carries nothing: it is not driven through the mission at all
+        let axles: Vec<crate::truck::RearAxle> =
+            t.rear_group().into_iter().filter(|a| !a.lifted).collect();
         let rear_at = |i: usize, load_n: f64, tyres: u32, scrub_m2: f64| {
             self.prepare_axle(&fitment.rear, load_n, tyres, t.toe_rear(), scrub_m2)
                 .map_err(|e| name_axle(e, &format!("tyre.rear (rear axle {i})"), &fitment.rear))

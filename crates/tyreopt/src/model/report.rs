@@ -192,6 +192,17 @@ impl PreparedFitment<'_> {
         } else {
             violations(&constraints)
         };
+        for (i, _) in c
+            .truck
+            .rear_axles
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| a.lifted)
+        {
+            warnings.push(format!(
+                "truck.rear_axles[{i}] runs lifted: it carries no load, and its tyres neither roll nor wear (not in axles[])"
+            ));
+        }
         for (axle, a) in [("front", &self.front), ("rear", &self.rear)]
             .into_iter()
             .chain(self.trailer.as_ref().map(|a| ("trailer", a)))

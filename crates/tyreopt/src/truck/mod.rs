@@ -419,14 +419,15 @@ impl TruckSpec {
         self.rear_group_lifted(false)
     }
 
-    /// [`TruckSpec::rear_group`] with every liftable axle lifted (`lift = true`): the lifted
-    /// axles' shares go to the others.
+    /// [`TruckSpec::rear_group`] with every liftable axle lifted (`lift = true`; without it only
+    /// the axles the file lifts): the lifted axles' shares go to the others.
     pub fn rear_group_lifted(&self, lift: bool) -> Vec<RearAxle> {
         let mut v = vec![RearAxle {
             x_m: self.wheelbase_m,
             tyres: self.tyres_rear,
             driven: true,
             liftable: false,
+            lifted: false,
             permitted_kg: self.limits.rear_axle_kg,
             share: 1.0,
         }];
@@ -438,11 +439,12 @@ impl TruckSpec {
             tyres: a.tyres,
             driven: a.driven,
             liftable: a.liftable,
+            lifted: a.lifted || (lift && a.liftable),
             permitted_kg: a.permitted_kg,
             share: 0.0,
         }));
         let permitted: Vec<f64> = v.iter().map(|a| a.permitted_kg).collect();
-        let lifted: Vec<bool> = v.iter().map(|a| lift && a.liftable).collect();
+        let lifted: Vec<bool> = v.iter().map(|a| a.lifted).collect();
         for (a, s) in v
             .iter_mut()
             .zip(rear_group::load_shares(&permitted, &lifted))
@@ -452,9 +454,9 @@ impl TruckSpec {
         v
     }
 
-    /// Whether the rear group has a liftable axle.
+    /// Whether the rear group has a liftable axle that the file does not already lift.
     pub fn has_liftable_axle(&self) -> bool {
-        self.rear_axles.iter().any(|a| a.liftable)
+        self.rear_axles.iter().any(|a| a.liftable && !a.lifted)
     }
 
     /// Load centre of the rear group behind the front axle \[m\] (the rigid's statics use it
@@ -469,9 +471,16 @@ impl TruckSpec {
         rear_group::load_centre_m(&x, &s)
     }
 
-    /// Number of tyres on the rear group's axles (`tyres_rear` for a 4x2).
+    /// Number of tyres on the rear group's axles that run on the road (`tyres_rear` for a
+    /// 4x2; a lifted axle's tyres do not count).
     pub fn tyres_rear_group(&self) -> u32 {
-        self.tyres_rear + self.rear_axles.iter().map(|a| a.tyres).sum::<u32>()
+        self.tyres_rear
+            + self
+                .rear_axles
+                .iter()
+                .filter(|a| !a.lifted)
+                .map(|a| a.tyres)
+                .sum::<u32>()
     }
 
     /// Number of tyres on the semitrailer (0 without one).

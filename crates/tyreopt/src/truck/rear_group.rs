@@ -40,6 +40,10 @@ pub struct RearAxleSpec {
     /// the "traction help" that moves its load onto the drive axle). Only a non-driven axle can.
     #[serde(default)]
     pub liftable: bool,
+    /// Whether the axle runs lifted through the whole mission (e.g. a light or empty run): it
+    /// carries no load and its tyres neither roll nor wear. Only a liftable axle.
+    #[serde(default)]
+    pub lifted: bool,
     /// Technically permitted axle load \[kg\]; sets the axle's share of the group's load.
     pub permitted_kg: f64,
 }
@@ -55,6 +59,8 @@ pub struct RearAxle {
     pub driven: bool,
     /// Can be lifted.
     pub liftable: bool,
+    /// Lifted (carries nothing, `share` 0).
+    pub lifted: bool,
     /// Technically permitted load \[kg\].
     pub permitted_kg: f64,
     /// Share of the group's static load [-] (in proportion to the permitted loads).
@@ -103,6 +109,12 @@ impl RearAxleSpec {
             return Err(Error::invalid(
                 f("liftable"),
                 "only a non-driven axle can be liftable",
+            ));
+        }
+        if self.lifted && !self.liftable {
+            return Err(Error::invalid(
+                f("lifted"),
+                "only a liftable axle can run lifted (set liftable = true)",
             ));
         }
         check_range(&f("permitted_kg"), self.permitted_kg, 500.0, 20_000.0)
