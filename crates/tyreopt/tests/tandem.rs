@@ -472,3 +472,30 @@ fn a_lifted_tag_makes_the_tractor_a_4x2() {
         assert!(a.constraints.startability_tag_lifted.is_none());
     }
 }
+
+/// A rigid 6x2 (the 18 t rigid with a tag axle, no semitrailer): the tag rolls in the loop's
+/// free-rolling group alone; the report has no trailer and the balance closes.
+#[test]
+fn a_rigid_with_a_tag_axle() {
+    let mut t = tyreopt::scenario::embedded_vehicle("rigid-18t").unwrap();
+    t.limits.gross_kg = 26_000.0;
+    t.rear_axles = vec![RearAxleSpec {
+        x_m: t.wheelbase_m + 1.35,
+        tyres: 2,
+        driven: false,
+        liftable: true,
+        lifted: false,
+        permitted_kg: 7_500.0,
+    }];
+    let r = eval(&scenario(t, 11_000.0));
+    let pos: Vec<&str> = r.axles.iter().map(|a| a.position.as_str()).collect();
+    assert_eq!(pos, ["steer", "drive", "tag"]);
+    assert_eq!(r.axles[1].unit, "rigid");
+    let e = &r.energy_kwh;
+    assert_eq!(e.roll_trailer, 0.0);
+    assert!(rel(e.engine_positive, e.demand_sum()) < 1e-6);
+    let sum: f64 = r.axles.iter().map(|a| a.load_kg).sum();
+    assert!(rel(sum, r.subject.mass_kg) < 1e-9);
+    assert_eq!(r.cost.breakdown.tyre_trailer_per_100km, 0.0);
+    assert!(r.constraints.limits.trailer.is_none() && r.constraints.limits.rear_axles[0].ok);
+}

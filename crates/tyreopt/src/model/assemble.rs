@@ -35,7 +35,8 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
             axle_group_x_m: st.axle_group_x_m,
             kingpin_x_m: st.fifth_wheel_x_m,
             kingpin_height_m: st.fifth_wheel_height_m,
-            rrc: tt.rrc.at(0.0),
+            // the semitrailer's own tyres (the loop's slot also holds a tag axle's)
+            rrc: p.semitrailer_tyres.as_ref().unwrap_or(tt).rrc.at(0.0),
         }),
         _ => None,
     };
