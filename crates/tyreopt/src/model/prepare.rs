@@ -193,7 +193,7 @@ impl Compiled {
         // A rear group: each axle with the drive tyre at its share of the group's load, and
         // the group's scrub in curves on its own axles and on the steer axle that holds it
         // (docs/MULTI-AXLE.md §9.6): the stiffnesses first, then the axles with their scrub.
-        // a lifted axle carries nothing: it is not driven through the mission at all
+        // A lifted axle carries nothing and is left out.
         let axles: Vec<crate::truck::RearAxle> =
             t.rear_group().into_iter().filter(|a| !a.lifted).collect();
         let rear_at = |i: usize, load_n: f64, tyres: u32, scrub_m2: f64| {
