@@ -52,11 +52,7 @@ struct VehicleRow {
 fn row(vehicle: &'static str, t: &TruckSpec) -> VehicleRow {
     let cap = t.payload_capacity();
     let l = t.axle_loads(cap, LoadType::Liquid);
-    let unit = if t.semitrailer.is_some() {
-        "tractor"
-    } else {
-        "rigid"
-    };
+    let unit = if t.is_tractor() { "tractor" } else { "rigid" };
     let mut groups = vec![GroupRow {
         position: "steer",
         unit,
@@ -83,7 +79,7 @@ fn row(vehicle: &'static str, t: &TruckSpec) -> VehicleRow {
         curb += s.curb_mass_kg;
         groups.push(GroupRow {
             position: "trailer",
-            unit: "semitrailer",
+            unit: s.unit(),
             axles: s.axles,
             tyres: s.tyres(),
             load_full_kg: l.trailer_n / G,

@@ -35,7 +35,7 @@ fn vehicles_lists_axle_groups_whose_loads_add_up() {
     assert!((sum - t["gross_full_kg"].as_f64().unwrap()).abs() < 1e-6);
     assert!((t["gross_full_kg"].as_f64().unwrap() - 40_000.0).abs() < 1e-6);
     // every embedded vehicle is within its own limits fully loaded
-    assert_eq!(a.len(), 4);
+    assert_eq!(a.len(), 5);
     for v in a {
         assert!(v["gross_full_kg"].as_f64().unwrap() <= v["gross_permitted_kg"].as_f64().unwrap());
         for g in v["axle_groups"].as_array().unwrap() {

@@ -142,6 +142,10 @@ pub struct SemitrailerStart {
     pub kingpin_height_m: f64,
     /// Low-speed RRC of its tyres [-], >= 0.
     pub rrc: f64,
+    /// A drawbar (full) trailer instead: on its own axles, no vertical load on the truck; the
+    /// pull acts at the hitch (`kingpin_x_m`, `kingpin_height_m`).
+    #[serde(default)]
+    pub drawbar: bool,
 }
 
 impl SemitrailerStart {
@@ -155,6 +159,10 @@ impl SemitrailerStart {
             (0.0, 0.0)
         };
         let (w2, l2, f3) = (self.mass_kg * G, self.axle_group_x_m, self.rrc);
+        if self.drawbar {
+            // the whole weight on the trailer's axles; the drawbar pulls, at the hitch height
+            return (0.0, w2 * s + f3 * w2 * c, w2 * c);
+        }
         // Fz_k·(1 + f3·hk/l2) = [w2·c·(l2 − d) − w2·s·h2 + (w2·s + f3·w2·c)·hk] / l2
         let fz = (w2 * c * (l2 - self.cog_x_m) - w2 * s * h2 + (w2 * s + f3 * w2 * c) * hk)
             / (l2 + f3 * hk);
@@ -465,6 +473,7 @@ mod tests {
                 kingpin_x_m: 3.2,
                 kingpin_height_m: 1.15,
                 rrc: 0.010,
+                drawbar: false,
             }),
             ..truck()
         }

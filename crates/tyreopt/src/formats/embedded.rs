@@ -28,6 +28,9 @@ pub fn embedded(name: &str) -> Option<&'static [u8]> {
         "vehicles/tractor-semitrailer-40t.toml" => {
             include_bytes!("../../../../data/vehicles/tractor-semitrailer-40t.toml")
         }
+        "vehicles/rigid-drawbar-36t.toml" => {
+            include_bytes!("../../../../data/vehicles/rigid-drawbar-36t.toml")
+        }
         "vehicles/tractor-6x2-tag-semitrailer.toml" => {
             include_bytes!("../../../../data/vehicles/tractor-6x2-tag-semitrailer.toml")
         }

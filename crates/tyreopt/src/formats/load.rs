@@ -206,6 +206,7 @@ pub const VEHICLES: &[(&str, &str)] = &[
         "tractor-6x2-tag-semitrailer",
         "vehicles/tractor-6x2-tag-semitrailer.toml",
     ),
+    ("rigid-drawbar-36t", "vehicles/rigid-drawbar-36t.toml"),
 ];
 
 /// An embedded vehicle by name (see [`VEHICLES`]); an unknown name is an error listing them.

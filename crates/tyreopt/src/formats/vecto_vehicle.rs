@@ -1096,6 +1096,7 @@ pub fn standard_semitrailer(
 ) -> SemitrailerSpec {
     SemitrailerSpec {
         name: "VECTO standard semitrailer ST1".into(),
+        coupling: crate::truck::Coupling::FifthWheel,
         curb_mass_kg,
         curb_cog_x_m: 5.0,
         curb_cog_height_m: 1.2,

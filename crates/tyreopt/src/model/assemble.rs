@@ -37,6 +37,7 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
             kingpin_height_m: st.fifth_wheel_height_m,
             // the semitrailer's own tyres (the loop's slot also holds a tag axle's)
             rrc: p.semitrailer_tyres.as_ref().unwrap_or(tt).rrc.at(0.0),
+            drawbar: st.coupling == crate::truck::Coupling::Drawbar,
         }),
         _ => None,
     };

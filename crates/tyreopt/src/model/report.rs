@@ -306,7 +306,7 @@ impl PreparedFitment<'_> {
     ) -> Vec<AxleReport> {
         let c = self.compiled;
         let fit = self.fitment;
-        let tractor = if c.truck.semitrailer.is_some() {
+        let tractor = if c.truck.is_tractor() {
             "tractor"
         } else {
             "rigid"
@@ -379,7 +379,7 @@ impl PreparedFitment<'_> {
         if let (Some(a), Some(st)) = (&self.trailer, &c.truck.semitrailer) {
             v.push(group(
                 "trailer",
-                "semitrailer",
+                st.unit(),
                 st.axles,
                 a,
                 fit.trailer(),

@@ -20,7 +20,7 @@ pub use engine::{Curve, Engine, EngineData};
 pub use gearbox::{ShiftSettings, ShiftStrategy};
 pub use rear_group::{RearAxle, RearAxleSpec};
 pub use ride::{CabSeat, RideModelKind, TruckRide};
-pub use semitrailer::{AxleShares, SemitrailerSpec, TrailerLoads};
+pub use semitrailer::{AxleShares, Coupling, SemitrailerSpec, TrailerLoads};
 
 /// How the payload sits on the load platform (thesis 3.1.1, Figure 10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -217,7 +217,8 @@ pub struct TruckSpec {
     pub compliance: SteeringCompliance,
     /// A semitrailer on the fifth wheel: the truck is a tractor, the payload rides on the
     /// semitrailer (its own load space and capacity; the truck's platform keys are unused).
-    #[serde(default)]
+    /// A drawbar trailer (`coupling = "drawbar"`) keeps the truck a rigid with its own platform.
+    #[serde(default, alias = "trailer")]
     pub semitrailer: Option<SemitrailerSpec>,
     /// Further axles of the rear group beside the drive axle at `wheelbase_m` (a tag axle, a
     /// second drive axle); empty for a 4x2. The group shares its load in proportion to the
@@ -257,8 +258,9 @@ impl TruckSpec {
             self.rear_load_x_m(),
         )?;
         check_positive("truck.curb_cog_height_m", self.curb_cog_height_m)?;
-        // a tractor's payload rides on its semitrailer: the platform keys are a rigid's
-        if self.semitrailer.is_none() {
+        // a tractor's payload rides on its semitrailer: the platform keys are a rigid's (and a
+        // rigid's with a drawbar trailer)
+        if !self.is_tractor() {
             check_non_negative("truck.platform_start_x_m", self.platform_start_x_m)?;
             if self.platform_end_x_m.partial_cmp(&self.platform_start_x_m)
                 != Some(std::cmp::Ordering::Greater)
@@ -406,11 +408,21 @@ impl TruckSpec {
         Ok(())
     }
 
-    /// Payload capacity \[kg\]: the semitrailer's when there is one, else the platform's.
-    pub fn payload_capacity(&self) -> f64 {
+    /// Whether the truck is a tractor (a semitrailer on its fifth wheel carries the payload).
+    pub fn is_tractor(&self) -> bool {
         self.semitrailer
             .as_ref()
-            .map_or(self.payload_capacity_kg, |s| s.payload_capacity_kg)
+            .is_some_and(|s| s.coupling == Coupling::FifthWheel)
+    }
+
+    /// Payload capacity \[kg\]: a tractor's semitrailer's, a rigid's platform's, plus a drawbar
+    /// trailer's load space.
+    pub fn payload_capacity(&self) -> f64 {
+        match &self.semitrailer {
+            Some(s) if s.coupling == Coupling::FifthWheel => s.payload_capacity_kg,
+            Some(s) => self.payload_capacity_kg + s.payload_capacity_kg,
+            None => self.payload_capacity_kg,
+        }
     }
 
     /// The rear group, drive axle first (at `wheelbase_m`, `tyres_rear`, permitted
@@ -531,6 +543,19 @@ impl TruckSpec {
     pub fn axle_loads(&self, payload_kg: f64, load: LoadType) -> AxleLoads {
         match &self.semitrailer {
             None => self.rigid_axle_loads(payload_kg, load),
+            Some(st) if st.coupling == Coupling::Drawbar => {
+                // both filled to the same fraction of their capacities (module docs)
+                let c1 = self.payload_capacity_kg;
+                let p1 = payload_kg * c1 / (c1 + st.payload_capacity_kg);
+                let truck = self.rigid_axle_loads(p1, load);
+                let tr = st.loads(payload_kg - p1, load);
+                AxleLoads {
+                    mass_kg: truck.mass_kg + tr.mass_kg,
+                    trailer_n: tr.axles_n,
+                    trailer: Some(tr),
+                    ..truck
+                }
+            }
             Some(st) => {
                 let tr = st.loads(payload_kg, load);
                 let m1 = self.curb_mass_kg;

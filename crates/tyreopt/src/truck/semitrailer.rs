@@ -14,6 +14,22 @@
 //! which at low payloads puts more on the trailer axles than the semitrailer weighs. A spec can
 //! ask for that split ([`AxleShares`]) so that tyreopt reproduces VECTO's rolling resistance;
 //! every other use gets statics.
+//!
+//! **Drawbar (full) trailer** (`coupling = "drawbar"`, docs/MULTI-AXLE.md §10): the trailer
+//! stands on its own axles (a turntable front axle and a rear group), so it puts no vertical
+//! load on the truck; the drawbar, pinned at both ends, carries only the pull. Then the truck is
+//! a rigid with its own platform, positions on the trailer run from its front axle, and the
+//! payload is shared between the truck's platform and the trailer's load space in proportion
+//! to their capacities (both filled to the same fraction):
+//!
+//! ```text
+//! N3 = m2·g,  Fz_k = 0                          trailer axles, hitch
+//! p_truck = p·c1/(c1 + c2),  p_trailer = p·c2/(c1 + c2)
+//! ```
+//!
+//! The trailer's axles are one position group at their mean load per tyre (RRC, wear); its
+//! front and rear axle loads, W·(l − d)/l and W·d/l, are given by
+//! [`SemitrailerSpec::drawbar_axle_loads_n`].
 
 use serde::{Deserialize, Serialize};
 
@@ -33,29 +49,55 @@ pub struct AxleShares {
     pub trailer: f64,
 }
 
-/// A semitrailer as written in the truck's TOML (`[semitrailer]`). Positions are measured from
-/// the kingpin rearwards \[m\]; heights from the ground \[m\].
+/// How a trailer is coupled to the truck.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Coupling {
+    /// A semitrailer on the fifth wheel: its kingpin load sits on the tractor.
+    #[default]
+    FifthWheel,
+    /// A drawbar (full) trailer on its own axles: no vertical load on the truck.
+    Drawbar,
+}
+
+impl Coupling {
+    /// Whether this is the default, [`Coupling::FifthWheel`] (for `skip_serializing_if`).
+    pub fn is_fifth_wheel(&self) -> bool {
+        *self == Coupling::FifthWheel
+    }
+}
+
+/// A trailer as written in the truck's TOML (`[semitrailer]`, or `[trailer]`): a semitrailer,
+/// or with `coupling = "drawbar"` a drawbar trailer. Positions are measured from the kingpin
+/// (a drawbar trailer: its front axle) rearwards \[m\]; heights from the ground \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SemitrailerSpec {
     /// Name for reports.
     pub name: String,
+    /// `fifth-wheel` (default) or `drawbar`.
+    #[serde(default, skip_serializing_if = "Coupling::is_fifth_wheel")]
+    pub coupling: Coupling,
     /// Curb mass of the semitrailer (body included, no payload) \[kg\].
     pub curb_mass_kg: f64,
     /// Curb centre of gravity behind the kingpin \[m\].
     pub curb_cog_x_m: f64,
     /// Curb centre-of-gravity height \[m\].
     pub curb_cog_height_m: f64,
-    /// Kingpin (fifth-wheel centre) behind the tractor's front axle \[m\].
+    /// Kingpin (fifth-wheel centre) behind the tractor's front axle \[m\]; a drawbar trailer:
+    /// the hitch (drawbar eye) behind the truck's front axle.
     pub fifth_wheel_x_m: f64,
-    /// Fifth-wheel (coupling) height \[m\].
+    /// Fifth-wheel (coupling) height \[m\]; a drawbar trailer: the hitch height.
     pub fifth_wheel_height_m: f64,
-    /// Kingpin to the centre of the semitrailer's axle group \[m\].
+    /// Kingpin to the centre of the semitrailer's axle group \[m\]; a drawbar trailer: front
+    /// axle to rear axle (its wheelbase).
     pub axle_group_x_m: f64,
-    /// Number of semitrailer axles (1–3); they share the group's load equally (air suspension
-    /// with load equalisation).
+    /// Number of semitrailer axles (1–3; a drawbar trailer 2–4, front and rear together); they
+    /// share the group's load equally (air suspension with load equalisation).
     pub axles: u32,
-    /// Spacing of neighbouring semitrailer axles \[m\] (for the group's scrub and reporting).
+    /// Spacing of neighbouring semitrailer axles \[m\] (for the group's scrub and reporting); a
+    /// drawbar trailer: within its rear group (0 with a single rear axle: the turntable steers
+    /// the front axle, so it does not scrub against the rear).
     pub axle_spacing_m: f64,
     /// Tyres per semitrailer axle (2 single, 4 twin).
     pub tyres_per_axle: u32,
@@ -100,6 +142,14 @@ pub struct TrailerLoads {
 }
 
 impl SemitrailerSpec {
+    /// The trailer's unit name for reports: `semitrailer` or `drawbar-trailer`.
+    pub fn unit(&self) -> &'static str {
+        match self.coupling {
+            Coupling::FifthWheel => "semitrailer",
+            Coupling::Drawbar => "drawbar-trailer",
+        }
+    }
+
     /// Check every field; errors name `truck.semitrailer.<field>`.
     pub fn validate(&self, tractor_wheelbase_m: f64) -> Result<()> {
         let f = |k: &str| format!("truck.semitrailer.{k}");
@@ -112,17 +162,28 @@ impl SemitrailerSpec {
             self.axle_group_x_m,
         )?;
         check_positive(&f("curb_cog_height_m"), self.curb_cog_height_m)?;
-        check_range(
-            &f("fifth_wheel_x_m"),
-            self.fifth_wheel_x_m,
-            0.0,
-            tractor_wheelbase_m + 1.5,
-        )?;
+        // a fifth wheel sits over the drive axle(s); a drawbar hitch at the end of the frame
+        let (hitch_max, axles) = match self.coupling {
+            Coupling::FifthWheel => (tractor_wheelbase_m + 1.5, 1..=3),
+            Coupling::Drawbar => (tractor_wheelbase_m + 4.0, 2..=4),
+        };
+        check_range(&f("fifth_wheel_x_m"), self.fifth_wheel_x_m, 0.0, hitch_max)?;
         check_positive(&f("fifth_wheel_height_m"), self.fifth_wheel_height_m)?;
-        if !(1..=3).contains(&self.axles) {
+        if !axles.contains(&self.axles) {
             return Err(Error::invalid(
                 f("axles"),
-                format!("must be 1, 2 or 3, got {}", self.axles),
+                format!(
+                    "must be {} to {} for this coupling, got {}",
+                    axles.start(),
+                    axles.end(),
+                    self.axles
+                ),
+            ));
+        }
+        if self.coupling == Coupling::Drawbar && self.axle_shares.is_some() {
+            return Err(Error::invalid(
+                f("axle_shares"),
+                "VECTO's fixed shares are for a semitrailer; a drawbar trailer takes statics",
             ));
         }
         check_range(&f("axle_spacing_m"), self.axle_spacing_m, 0.0, 3.0)?;
@@ -204,7 +265,15 @@ impl SemitrailerSpec {
         )
     }
 
-    /// Statics of the loaded semitrailer on level ground (kingpin and axle-group loads).
+    /// A drawbar trailer's (front, rear) axle loads \[N\] on level ground for its loads `tr`:
+    /// W·(l − d)/l on the front axle, W·d/l on the rear (`l` = `axle_group_x_m`).
+    pub fn drawbar_axle_loads_n(&self, tr: &TrailerLoads) -> (f64, f64) {
+        let rear = tr.axles_n * tr.cog_x_m / self.axle_group_x_m;
+        (tr.axles_n - rear, rear)
+    }
+
+    /// Statics of the loaded trailer on level ground (kingpin and axle-group loads; a drawbar
+    /// trailer puts its whole weight on its own axles).
     pub fn loads(&self, payload_kg: f64, load: LoadType) -> TrailerLoads {
         let m2 = self.curb_mass_kg + payload_kg;
         let d = (self.curb_mass_kg * self.curb_cog_x_m
@@ -213,7 +282,10 @@ impl SemitrailerSpec {
         let h = (self.curb_mass_kg * self.curb_cog_height_m
             + payload_kg * self.payload_cog_height_m)
             / m2;
-        let axles = m2 * crate::units::G * d / self.axle_group_x_m;
+        let axles = match self.coupling {
+            Coupling::FifthWheel => m2 * crate::units::G * d / self.axle_group_x_m,
+            Coupling::Drawbar => m2 * crate::units::G,
+        };
         TrailerLoads {
             mass_kg: m2,
             cog_x_m: d,
