@@ -353,48 +353,110 @@ fn _bench_evaluate(
     })
 }
 
+/// Seconds of each phase of the last `evaluate_many` (for the benchmark): wall times, and for
+/// the parallel phases also the summed busy time of their tasks.
+#[derive(Default, Clone, Copy)]
+struct Phases {
+    parse: f64,
+    resolve: f64,
+    group: f64,
+    compile: f64,
+    compile_busy: f64,
+    evaluate: f64,
+    evaluate_busy: f64,
+    wrap: f64,
+}
+
+static LAST_PHASES: std::sync::Mutex<Phases> = std::sync::Mutex::new(Phases {
+    parse: 0.0,
+    resolve: 0.0,
+    group: 0.0,
+    compile: 0.0,
+    compile_busy: 0.0,
+    evaluate: 0.0,
+    evaluate_busy: 0.0,
+    wrap: 0.0,
+});
+
+/// Nanoseconds into an atomic sum.
+fn add_ns(a: &AtomicU64, t: Instant) {
+    let ns = u64::try_from(t.elapsed().as_nanos()).unwrap_or(u64::MAX);
+    a.fetch_add(ns, Ordering::Relaxed);
+}
+
 /// Evaluate many scenarios: each (truck, mission) is compiled once, then every scenario is
-/// evaluated in parallel; results in input order, the same at any thread count.
-fn evaluate_scenarios(opts: &[Opts]) -> Res<Vec<Report>> {
-    let mut cache = SpecCache::default();
-    let scen: Vec<Scenario> = opts
-        .iter()
+/// evaluated in parallel; results in input order, the same at any thread count. Everything
+/// but the grouping's hash-map runs on the pool: the specs are resolved (each task with its
+/// own cache of parsed dicts) and each scenario's (truck, mission) key written in parallel.
+fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
+    use std::hash::{Hash, Hasher};
+    let t = Instant::now();
+    // (scenario, its compile key's hash, the key)
+    let scen: Vec<Res<(Scenario, u64, String)>> = opts
+        .par_iter()
         .enumerate()
-        .map(|(i, o)| {
-            o.scenario(&mut cache)
-                .map_err(|e| Fail::from(e).prefixed(&format!("scenarios[{i}]")))
+        .map_init(SpecCache::default, |cache, (i, o)| {
+            let s = o
+                .scenario(cache)
+                .map_err(|e| Fail::from(e).prefixed(&format!("scenarios[{i}]")))?;
+            let k = json(&(&s.truck, &s.mission))?;
+            let mut h = std::hash::DefaultHasher::new();
+            k.hash(&mut h);
+            Ok((s, h.finish(), k))
         })
-        .collect::<Res<_>>()?;
-    let mut keys: HashMap<String, usize> = HashMap::new();
+        .collect();
+    // The first failure in input order, as a serial loop would stop at.
+    let scen: Vec<(Scenario, u64, String)> = scen.into_iter().collect::<Res<_>>()?;
+    ph.resolve = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    // Group by key, the groups numbered in order of first appearance.
+    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
     let mut first: Vec<usize> = Vec::new();
     let mut group = Vec::with_capacity(scen.len());
-    for (i, s) in scen.iter().enumerate() {
-        let k = json(&(&s.truck, &s.mission))?;
-        let n = keys.len();
-        let g = *keys.entry(k).or_insert(n);
-        if g == first.len() {
-            first.push(i);
-        }
+    for (i, (_, h, k)) in scen.iter().enumerate() {
+        let gs = by_hash.entry(*h).or_default();
+        let g = match gs.iter().find(|&&g| scen[first[g]].2 == *k) {
+            Some(&g) => g,
+            None => {
+                gs.push(first.len());
+                first.push(i);
+                first.len() - 1
+            }
+        };
         group.push(g);
     }
+    let scen: Vec<Scenario> = scen.into_iter().map(|(s, _, _)| s).collect();
+    ph.group = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let busy = AtomicU64::new(0);
     let loader = Loader::shared();
     let compiled: Vec<Res<Compiled>> = first
         .par_iter()
         .map(|&i| {
+            let t = Instant::now();
             let s = &scen[i];
-            let c = tyreopt::compile(&loader.truck(&s.truck)?, &loader.mission(&s.mission)?)?;
-            Ok(c)
+            let c = tyreopt::compile(&loader.truck(&s.truck)?, &loader.mission(&s.mission)?);
+            add_ns(&busy, t);
+            Ok(c?)
         })
         .collect();
+    ph.compile = t.elapsed().as_secs_f64();
+    ph.compile_busy = busy.swap(0, Ordering::Relaxed) as f64 * 1e-9;
+    let t = Instant::now();
     let results: Vec<Res<Report>> = scen
         .par_iter()
         .zip(group.par_iter())
         .map(|(s, &g)| {
+            let t = Instant::now();
             let c = compiled[g].as_ref().map_err(Clone::clone)?;
             let rrc = loader.rrc_setup(&s.options)?;
-            Ok(c.evaluate(&Fitment::new(&s.fitment, &rrc)?)?)
+            let r = c.evaluate(&Fitment::new(&s.fitment, &rrc)?);
+            add_ns(&busy, t);
+            Ok(r?)
         })
         .collect();
+    ph.evaluate = t.elapsed().as_secs_f64();
+    ph.evaluate_busy = busy.load(Ordering::Relaxed) as f64 * 1e-9;
     results
         .into_iter()
         .enumerate()
@@ -411,19 +473,55 @@ fn evaluate_many(
     scenarios: &Bound<'_, PyList>,
     threads: Option<usize>,
 ) -> PyResult<Vec<NativeReport>> {
+    let t = Instant::now();
     let mut opts = Vec::with_capacity(scenarios.len());
+    let mut memo = opts::SourceMemo::default();
     for (i, s) in scenarios.iter().enumerate() {
         let d = s.cast::<PyDict>().map_err(|_| {
             InputError::new_err(format!(
                 "scenarios[{i}]: must be a dict of evaluate options"
             ))
         })?;
-        let o = opts::parse(Some(d), &[])?
+        let o = opts::parse_with(Some(d), &[], &mut memo)?
             .map_err(|e| Fail::from(e).prefixed(&format!("scenarios[{i}]")))?;
         opts.push(o);
     }
-    let rs = run_detached(py, threads, move || evaluate_scenarios(&opts))?;
-    Ok(rs.into_iter().map(native).collect())
+    drop(memo);
+    let parse = t.elapsed().as_secs_f64();
+    let (rs, mut ph) = run_detached(py, threads, move || {
+        let mut ph = Phases {
+            parse,
+            ..Phases::default()
+        };
+        let rs = evaluate_scenarios(&opts, &mut ph)?;
+        Ok((rs, ph))
+    })?;
+    let t = Instant::now();
+    let out: Vec<NativeReport> = rs.into_iter().map(native).collect();
+    ph.wrap = t.elapsed().as_secs_f64();
+    if let Ok(mut p) = LAST_PHASES.lock() {
+        *p = ph;
+    }
+    Ok(out)
+}
+
+/// The phases of the last `evaluate_many` call, in seconds (for the benchmark): `parse` (the
+/// dicts read, with the GIL), `resolve` (specs from the options), `group` (scenarios grouped
+/// by truck and mission), `compile` and `evaluate` (parallel; `*_busy`: their tasks' summed
+/// time), `wrap` (the report objects made, with the GIL).
+#[pyfunction]
+fn _last_evaluate_many_phases() -> HashMap<&'static str, f64> {
+    let p = LAST_PHASES.lock().map(|p| *p).unwrap_or_default();
+    HashMap::from([
+        ("parse", p.parse),
+        ("resolve", p.resolve),
+        ("group", p.group),
+        ("compile", p.compile),
+        ("compile_busy", p.compile_busy),
+        ("evaluate", p.evaluate),
+        ("evaluate_busy", p.evaluate_busy),
+        ("wrap", p.wrap),
+    ])
 }
 
 /// A tyre `compare` could not evaluate on a mission (an input error of the tyre there, e.g.
@@ -1134,6 +1232,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_bench_evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(_last_evaluate_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(_last_evaluate_many_phases, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(select, m)?)?;

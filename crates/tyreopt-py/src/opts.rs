@@ -87,8 +87,104 @@ fn path_of(v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
 }
 
 fn json_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
+    let mut out = Vec::with_capacity(1024);
+    if write_json(v, &mut out, 0)? {
+        // Only UTF-8 pieces were written (str contents, numbers, punctuation).
+        if let Ok(t) = String::from_utf8(out) {
+            return Ok(t);
+        }
+    }
     let json = v.py().import("json")?;
     json.call_method1("dumps", (v,))?.extract()
+}
+
+/// Nesting deeper than this goes to `json.dumps` (which raises on cycles and deep nesting).
+const MAX_DEPTH: usize = 64;
+
+/// Write `v` as compact JSON text when it holds only what `json.dumps` writes the same way
+/// without running Python code: exact dicts with str keys, exact lists, tuples (as lists),
+/// str, bool, None, ints of 64 bits and finite floats (subclasses of the three by value, as
+/// `json.dumps` takes them). Returns false when it holds anything else (NaN, a big int, a
+/// non-str key, another type): then `json.dumps` decides, as it always did. The text differs
+/// from `json.dumps`'s only in spacing and float notation, both the same values: this is
+/// ~5x faster than `json.dumps` (whose float repr dominates) and is what `evaluate_many`
+/// spends with the GIL held per scenario.
+fn write_json(v: &Bound<'_, PyAny>, out: &mut Vec<u8>, depth: usize) -> PyResult<bool> {
+    use pyo3::types::{PyBool, PyFloat, PyInt};
+    if depth > MAX_DEPTH {
+        return Ok(false);
+    }
+    if v.is_none() {
+        out.extend_from_slice(b"null");
+    } else if let Ok(b) = v.cast::<PyBool>() {
+        out.extend_from_slice(if b.is_true() { b"true" } else { b"false" });
+    } else if let Ok(s) = v.cast::<PyString>() {
+        let Ok(s) = s.to_str() else {
+            return Ok(false);
+        };
+        if serde_json::to_writer(&mut *out, s).is_err() {
+            return Ok(false);
+        }
+    } else if v.cast::<PyInt>().is_ok() {
+        if let Ok(i) = v.extract::<i64>() {
+            out.extend_from_slice(i.to_string().as_bytes());
+        } else if let Ok(u) = v.extract::<u64>() {
+            out.extend_from_slice(u.to_string().as_bytes());
+        } else {
+            return Ok(false);
+        }
+    } else if let Ok(f) = v.cast::<PyFloat>() {
+        let x = f.value();
+        if !x.is_finite() || serde_json::to_writer(&mut *out, &x).is_err() {
+            return Ok(false);
+        }
+    } else if let Ok(l) = v.cast_exact::<PyList>() {
+        out.push(b'[');
+        for (i, it) in l.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            if !write_json(&it, out, depth + 1)? {
+                return Ok(false);
+            }
+        }
+        out.push(b']');
+    } else if let Ok(t) = v.cast_exact::<PyTuple>() {
+        out.push(b'[');
+        for (i, it) in t.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            if !write_json(&it, out, depth + 1)? {
+                return Ok(false);
+            }
+        }
+        out.push(b']');
+    } else if let Ok(d) = v.cast_exact::<PyDict>() {
+        out.push(b'{');
+        for (i, (k, it)) in d.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            let Ok(k) = k.cast::<PyString>() else {
+                return Ok(false);
+            };
+            let Ok(k) = k.to_str() else {
+                return Ok(false);
+            };
+            if serde_json::to_writer(&mut *out, k).is_err() {
+                return Ok(false);
+            }
+            out.push(b':');
+            if !write_json(&it, out, depth + 1)? {
+                return Ok(false);
+            }
+        }
+        out.push(b'}');
+    } else {
+        return Ok(false);
+    }
+    Ok(true)
 }
 
 /// A truck/tyre/mission argument: a path (str or os.PathLike) or a dict (tyres: also a list).
@@ -136,11 +232,51 @@ fn parsed<T: std::str::FromStr<Err: std::fmt::Display>>(
     text(key, v)?.parse::<T>().map_err(|e| invalid(key, e))
 }
 
+/// The sources of the dicts already read (by identity, each kept alive here): many scenarios
+/// of one `evaluate_many` usually share their truck, mission or tyre dict objects.
+#[derive(Default)]
+pub struct SourceMemo<'py> {
+    seen: HashMap<usize, (Bound<'py, PyAny>, Source)>,
+}
+
+impl<'py> SourceMemo<'py> {
+    /// [`source`], remembered for exact dicts (whose reading runs no Python code, so the same
+    /// object gives the same text while the GIL is held).
+    fn source(
+        &mut self,
+        key: &str,
+        v: &Bound<'py, PyAny>,
+        list_ok: bool,
+    ) -> PyResult<std::result::Result<Source, Error>> {
+        if v.cast_exact::<PyDict>().is_err() {
+            return source(key, v, list_ok);
+        }
+        let id = v.as_ptr() as usize;
+        if let Some((_, s)) = self.seen.get(&id) {
+            return Ok(Ok(s.clone()));
+        }
+        let r = source(key, v, list_ok)?;
+        if let Ok(s) = &r {
+            self.seen.insert(id, (v.clone(), s.clone()));
+        }
+        Ok(r)
+    }
+}
+
 /// Parse keyword arguments. The outer `PyResult` is a Python failure (rare); the inner one an
 /// input error with a one-line message naming the key.
 pub fn parse(
     kwargs: Option<&Bound<'_, PyDict>>,
     extra_ok: &[&str],
+) -> PyResult<std::result::Result<Opts, Error>> {
+    parse_with(kwargs, extra_ok, &mut SourceMemo::default())
+}
+
+/// [`parse`], reusing the sources of dicts `memo` has read.
+pub fn parse_with<'py>(
+    kwargs: Option<&Bound<'py, PyDict>>,
+    extra_ok: &[&str],
+    memo: &mut SourceMemo<'py>,
 ) -> PyResult<std::result::Result<Opts, Error>> {
     let mut o = Opts::default();
     let Some(kw) = kwargs else {
@@ -153,10 +289,12 @@ pub fn parse(
         }
         let r: std::result::Result<(), Error> = (|| {
             match key.as_str() {
-                "truck" => o.truck = Some(source(&key, &v, false).ok().transpose_err()?),
-                "tyre" => o.tyre = Some(source(&key, &v, true).ok().transpose_err()?),
+                "truck" => o.truck = Some(memo.source(&key, &v, false).ok().transpose_err()?),
+                "tyre" => o.tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?),
                 "vehicle" => o.vehicle = Some(text(&key, &v)?),
-                "steer_tyre" => o.steer_tyre = Some(source(&key, &v, true).ok().transpose_err()?),
+                "steer_tyre" => {
+                    o.steer_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
+                }
                 "drive_tyre" | "rear_tyre" => {
                     if o.drive_tyre.is_some() {
                         return Err(invalid(
@@ -164,10 +302,10 @@ pub fn parse(
                             "drive_tyre and rear_tyre are one option (rear_tyre is an alias)",
                         ));
                     }
-                    o.drive_tyre = Some(source(&key, &v, true).ok().transpose_err()?)
+                    o.drive_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
                 }
                 "trailer_tyre" => {
-                    o.trailer_tyre = Some(source(&key, &v, true).ok().transpose_err()?)
+                    o.trailer_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
                 }
                 "mission" => {
                     let items: Vec<Bound<'_, PyAny>> =
@@ -180,7 +318,8 @@ pub fn parse(
                             vec![v.clone()]
                         };
                     for (i, it) in items.iter().enumerate() {
-                        let s = source(&format!("{key}[{i}]"), it, false)
+                        let s = memo
+                            .source(&format!("{key}[{i}]"), it, false)
                             .ok()
                             .transpose_err()?;
                         o.mission.push(s);
@@ -254,6 +393,10 @@ pub struct SpecCache {
     trucks: HashMap<Source, TruckSpec>,
     tyres: HashMap<Source, Vec<TyreSpec>>,
     missions: HashMap<Source, MissionSpec>,
+    /// The embedded vehicles by name (the default truck under `None`).
+    vehicles: HashMap<Option<String>, TruckSpec>,
+    default_tyres: Option<Vec<TyreSpec>>,
+    default_missions: Option<Vec<MissionSpec>>,
 }
 
 fn from_json<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> tyreopt::Result<T> {
@@ -297,6 +440,34 @@ impl SpecCache {
         };
         self.tyres.insert(s.clone(), t.clone());
         Ok(t)
+    }
+
+    /// An embedded vehicle by name, `None`: the default truck (each parsed once).
+    fn vehicle(&mut self, name: Option<&str>) -> tyreopt::Result<TruckSpec> {
+        let key = name.map(str::to_string);
+        if let Some(t) = self.vehicles.get(&key) {
+            return Ok(t.clone());
+        }
+        let t = match name {
+            Some(v) => scenario::embedded_vehicle(v)?,
+            None => scenario::default_truck()?,
+        };
+        self.vehicles.insert(key, t.clone());
+        Ok(t)
+    }
+
+    fn default_tyres(&mut self) -> tyreopt::Result<Vec<TyreSpec>> {
+        if self.default_tyres.is_none() {
+            self.default_tyres = Some(scenario::default_tyres()?);
+        }
+        Ok(self.default_tyres.clone().unwrap_or_default())
+    }
+
+    fn default_missions(&mut self) -> tyreopt::Result<Vec<MissionSpec>> {
+        if self.default_missions.is_none() {
+            self.default_missions = Some(scenario::default_missions()?);
+        }
+        Ok(self.default_missions.clone().unwrap_or_default())
     }
 
     fn mission(&mut self, s: &Source) -> tyreopt::Result<MissionSpec> {
@@ -367,15 +538,15 @@ impl Opts {
                 ));
             }
             (Some(s), None) => cache.truck(s)?,
-            (None, Some(v)) => scenario::embedded_vehicle(v)?,
-            (None, None) => scenario::default_truck()?,
+            (None, Some(v)) => cache.vehicle(Some(v))?,
+            (None, None) => cache.vehicle(None)?,
         };
         let tyres = match &self.tyre {
             Some(s) => cache.tyres(s)?,
-            None => scenario::default_tyres()?,
+            None => cache.default_tyres()?,
         };
         let mut missions = if self.mission.is_empty() {
-            let d = scenario::default_missions()?;
+            let d = cache.default_missions()?;
             if all_missions { d } else { vec![d[0].clone()] }
         } else {
             self.mission
