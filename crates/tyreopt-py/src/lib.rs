@@ -267,9 +267,10 @@ fn pack_reports<'py>(
 /// The reports of a `pack_reports` bytes object, in order; each is decoded on first use.
 #[pyfunction]
 fn unpack_reports(py: Python<'_>, blob: &[u8]) -> PyResult<Vec<NativeReport>> {
-    let buf = blob.to_vec();
+    // The bytes object is immutable and alive for the call: read in place (one copy, into
+    // the reports' shared text).
     let spans = py.detach(move || -> std::result::Result<_, String> {
-        let text = String::from_utf8(buf).map_err(|e| format!("packed reports: {e}"))?;
+        let text = std::str::from_utf8(blob).map_err(|e| format!("packed reports: {e}"))?;
         let body = text
             .strip_prefix(PACK_HEADER)
             .ok_or("packed reports: not a pack_reports blob (no header line)")?;
@@ -364,7 +365,11 @@ struct Phases {
     compile_busy: f64,
     evaluate: f64,
     evaluate_busy: f64,
+    resolve_cpu: f64,
+    evaluate_cpu: f64,
+    finish: f64,
     wrap: f64,
+    parse_cpu: f64,
 }
 
 static LAST_PHASES: std::sync::Mutex<Phases> = std::sync::Mutex::new(Phases {
@@ -375,8 +380,25 @@ static LAST_PHASES: std::sync::Mutex<Phases> = std::sync::Mutex::new(Phases {
     compile_busy: 0.0,
     evaluate: 0.0,
     evaluate_busy: 0.0,
+    resolve_cpu: 0.0,
+    evaluate_cpu: 0.0,
+    finish: 0.0,
     wrap: 0.0,
+    parse_cpu: 0.0,
 });
+
+/// CPU time of this thread \[ns\] (Linux's schedstat; 0 where unavailable).
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
+}
+
+/// CPU time of the current rayon pool's threads, summed \[s\].
+fn pool_cpu() -> f64 {
+    rayon::broadcast(|_| thread_cpu_ns()).iter().sum::<u64>() as f64 * 1e-9
+}
 
 /// Nanoseconds into an atomic sum.
 fn add_ns(a: &AtomicU64, t: Instant) {
@@ -391,14 +413,24 @@ fn add_ns(a: &AtomicU64, t: Instant) {
 fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
     use std::hash::{Hash, Hasher};
     let t = Instant::now();
+    let cpu = pool_cpu();
+    // One cache per pool thread (each locked by its own thread only): a task's cache would be
+    // made again for every piece rayon splits the work into.
+    let caches: Vec<std::sync::Mutex<SpecCache>> = (0..rayon::current_num_threads())
+        .map(|_| std::sync::Mutex::default())
+        .collect();
     // (scenario, its compile key's hash, the key)
     let scen: Vec<Res<(Scenario, u64, String)>> = opts
         .par_iter()
         .enumerate()
-        .map_init(SpecCache::default, |cache, (i, o)| {
+        .with_min_len(8)
+        .map(|(i, o)| {
+            let c = rayon::current_thread_index().unwrap_or(0) % caches.len();
+            let mut cache = caches[c].lock().unwrap_or_else(|e| e.into_inner());
             let s = o
-                .scenario(cache)
+                .scenario(&mut cache)
                 .map_err(|e| Fail::from(e).prefixed(&format!("scenarios[{i}]")))?;
+            drop(cache);
             let k = json(&(&s.truck, &s.mission))?;
             let mut h = std::hash::DefaultHasher::new();
             k.hash(&mut h);
@@ -408,6 +440,7 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
     // The first failure in input order, as a serial loop would stop at.
     let scen: Vec<(Scenario, u64, String)> = scen.into_iter().collect::<Res<_>>()?;
     ph.resolve = t.elapsed().as_secs_f64();
+    ph.resolve_cpu = pool_cpu() - cpu;
     let t = Instant::now();
     // Group by key, the groups numbered in order of first appearance.
     let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
@@ -425,7 +458,8 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
         };
         group.push(g);
     }
-    let scen: Vec<Scenario> = scen.into_iter().map(|(s, _, _)| s).collect();
+    // The keys freed on the pool too (thousands of kB-long strings).
+    let scen: Vec<Scenario> = scen.into_par_iter().map(|(s, _, _)| s).collect();
     ph.group = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let busy = AtomicU64::new(0);
@@ -443,6 +477,7 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
     ph.compile = t.elapsed().as_secs_f64();
     ph.compile_busy = busy.swap(0, Ordering::Relaxed) as f64 * 1e-9;
     let t = Instant::now();
+    let cpu = pool_cpu();
     let results: Vec<Res<Report>> = scen
         .par_iter()
         .zip(group.par_iter())
@@ -457,11 +492,18 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
         .collect();
     ph.evaluate = t.elapsed().as_secs_f64();
     ph.evaluate_busy = busy.load(Ordering::Relaxed) as f64 * 1e-9;
-    results
+    ph.evaluate_cpu = pool_cpu() - cpu;
+    let t = Instant::now();
+    // The specs freed on the pool (each scenario's truck, tyres and mission), not serially.
+    scen.into_par_iter().for_each(drop);
+    drop(compiled);
+    let r = results
         .into_iter()
         .enumerate()
         .map(|(i, r)| r.map_err(|e| e.prefixed(&format!("scenarios[{i}]"))))
-        .collect()
+        .collect();
+    ph.finish = t.elapsed().as_secs_f64();
+    r
 }
 
 /// `evaluate` for each dict of keyword options, on rayon (`threads`: pool size; None: all
@@ -474,6 +516,7 @@ fn evaluate_many(
     threads: Option<usize>,
 ) -> PyResult<Vec<NativeReport>> {
     let t = Instant::now();
+    let cpu = thread_cpu_ns();
     let mut opts = Vec::with_capacity(scenarios.len());
     let mut memo = opts::SourceMemo::default();
     for (i, s) in scenarios.iter().enumerate() {
@@ -488,9 +531,11 @@ fn evaluate_many(
     }
     drop(memo);
     let parse = t.elapsed().as_secs_f64();
+    let parse_cpu = thread_cpu_ns().saturating_sub(cpu) as f64 * 1e-9;
     let (rs, mut ph) = run_detached(py, threads, move || {
         let mut ph = Phases {
             parse,
+            parse_cpu,
             ..Phases::default()
         };
         let rs = evaluate_scenarios(&opts, &mut ph)?;
@@ -508,7 +553,9 @@ fn evaluate_many(
 /// The phases of the last `evaluate_many` call, in seconds (for the benchmark): `parse` (the
 /// dicts read, with the GIL), `resolve` (specs from the options), `group` (scenarios grouped
 /// by truck and mission), `compile` and `evaluate` (parallel; `*_busy`: their tasks' summed
-/// time), `wrap` (the report objects made, with the GIL).
+/// wall time; `*_cpu`: the pool threads' CPU time, where Linux's schedstat tells it),
+/// `finish` (the specs freed, the results checked), `wrap` (the report objects made, with the
+/// GIL); `parse_cpu`: the CPU time of `parse`.
 #[pyfunction]
 fn _last_evaluate_many_phases() -> HashMap<&'static str, f64> {
     let p = LAST_PHASES.lock().map(|p| *p).unwrap_or_default();
@@ -520,6 +567,10 @@ fn _last_evaluate_many_phases() -> HashMap<&'static str, f64> {
         ("compile_busy", p.compile_busy),
         ("evaluate", p.evaluate),
         ("evaluate_busy", p.evaluate_busy),
+        ("resolve_cpu", p.resolve_cpu),
+        ("evaluate_cpu", p.evaluate_cpu),
+        ("finish", p.finish),
+        ("parse_cpu", p.parse_cpu),
         ("wrap", p.wrap),
     ])
 }

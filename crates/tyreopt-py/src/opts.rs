@@ -86,9 +86,14 @@ fn path_of(v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     Ok(None)
 }
 
-fn json_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
-    let mut out = Vec::with_capacity(1024);
-    if write_json(v, &mut out, 0)? {
+/// The JSON texts of nested dicts and lists already written (by identity, each kept alive
+/// here), for those referenced from elsewhere too: the sub-tables of a tyre dict that many
+/// scenarios share through shallow copies (`dict(base, pressure_kpa=p)`) are written once.
+pub type Nested<'py> = HashMap<usize, (Bound<'py, PyAny>, Vec<u8>)>;
+
+fn json_text<'py>(v: &Bound<'py, PyAny>, nested: &mut Nested<'py>) -> PyResult<String> {
+    let mut out = Vec::with_capacity(2048);
+    if write_json(v, &mut out, 0, nested)? {
         // Only UTF-8 pieces were written (str contents, numbers, punctuation).
         if let Ok(t) = String::from_utf8(out) {
             return Ok(t);
@@ -106,14 +111,47 @@ const MAX_DEPTH: usize = 64;
 /// str, bool, None, ints of 64 bits and finite floats (subclasses of the three by value, as
 /// `json.dumps` takes them). Returns false when it holds anything else (NaN, a big int, a
 /// non-str key, another type): then `json.dumps` decides, as it always did. The text differs
-/// from `json.dumps`'s only in spacing and float notation, both the same values: this is
-/// ~5x faster than `json.dumps` (whose float repr dominates) and is what `evaluate_many`
-/// spends with the GIL held per scenario.
-fn write_json(v: &Bound<'_, PyAny>, out: &mut Vec<u8>, depth: usize) -> PyResult<bool> {
-    use pyo3::types::{PyBool, PyFloat, PyInt};
+/// from `json.dumps`'s only in spacing and float notation, both the same values. This is
+/// what `evaluate_many` spends with the GIL held per scenario, so it is kept lean: about 2.5x
+/// faster than `json.dumps` (whose float repr dominates), and a shared nested dict (in
+/// `nested`) is written once.
+fn write_json<'py>(
+    v: &Bound<'py, PyAny>,
+    out: &mut Vec<u8>,
+    depth: usize,
+    nested: &mut Nested<'py>,
+) -> PyResult<bool> {
     if depth > MAX_DEPTH {
         return Ok(false);
     }
+    // A nested container held elsewhere too (beyond its parent and this borrow): maybe shared
+    // by other scenarios, so its text is remembered.
+    let shared = depth > 0
+        && v.get_refcnt() > 2
+        && (v.cast_exact::<PyDict>().is_ok() || v.cast_exact::<PyList>().is_ok());
+    if shared {
+        if let Some((_, t)) = nested.get(&(v.as_ptr() as usize)) {
+            out.extend_from_slice(t);
+            return Ok(true);
+        }
+        let start = out.len();
+        if !write_value(v, out, depth, nested)? {
+            return Ok(false);
+        }
+        let t = out[start..].to_vec();
+        nested.insert(v.as_ptr() as usize, (v.clone(), t));
+        return Ok(true);
+    }
+    write_value(v, out, depth, nested)
+}
+
+fn write_value<'py>(
+    v: &Bound<'py, PyAny>,
+    out: &mut Vec<u8>,
+    depth: usize,
+    nested: &mut Nested<'py>,
+) -> PyResult<bool> {
+    use pyo3::types::{PyBool, PyFloat, PyInt};
     if v.is_none() {
         out.extend_from_slice(b"null");
     } else if let Ok(b) = v.cast::<PyBool>() {
@@ -144,7 +182,7 @@ fn write_json(v: &Bound<'_, PyAny>, out: &mut Vec<u8>, depth: usize) -> PyResult
             if i > 0 {
                 out.push(b',');
             }
-            if !write_json(&it, out, depth + 1)? {
+            if !write_json(&it, out, depth + 1, nested)? {
                 return Ok(false);
             }
         }
@@ -155,7 +193,7 @@ fn write_json(v: &Bound<'_, PyAny>, out: &mut Vec<u8>, depth: usize) -> PyResult
             if i > 0 {
                 out.push(b',');
             }
-            if !write_json(&it, out, depth + 1)? {
+            if !write_json(&it, out, depth + 1, nested)? {
                 return Ok(false);
             }
         }
@@ -176,7 +214,7 @@ fn write_json(v: &Bound<'_, PyAny>, out: &mut Vec<u8>, depth: usize) -> PyResult
                 return Ok(false);
             }
             out.push(b':');
-            if !write_json(&it, out, depth + 1)? {
+            if !write_json(&it, out, depth + 1, nested)? {
                 return Ok(false);
             }
         }
@@ -193,11 +231,21 @@ pub fn source(
     v: &Bound<'_, PyAny>,
     list_ok: bool,
 ) -> PyResult<std::result::Result<Source, Error>> {
+    source_with(key, v, list_ok, &mut Nested::new())
+}
+
+/// [`source`], reusing the texts of shared nested dicts in `nested`.
+fn source_with<'py>(
+    key: &str,
+    v: &Bound<'py, PyAny>,
+    list_ok: bool,
+    nested: &mut Nested<'py>,
+) -> PyResult<std::result::Result<Source, Error>> {
     if let Some(p) = path_of(v)? {
         return Ok(Ok(Source::Path(PathBuf::from(p))));
     }
     if v.cast::<PyDict>().is_ok() || (list_ok && v.cast::<PyList>().is_ok()) {
-        return Ok(match json_text(v) {
+        return Ok(match json_text(v, nested) {
             Ok(t) => Ok(Source::Json(t)),
             Err(e) => Err(invalid(key, format!("not JSON-like data: {e}"))),
         });
@@ -237,6 +285,7 @@ fn parsed<T: std::str::FromStr<Err: std::fmt::Display>>(
 #[derive(Default)]
 pub struct SourceMemo<'py> {
     seen: HashMap<usize, (Bound<'py, PyAny>, Source)>,
+    nested: Nested<'py>,
 }
 
 impl<'py> SourceMemo<'py> {
@@ -249,13 +298,13 @@ impl<'py> SourceMemo<'py> {
         list_ok: bool,
     ) -> PyResult<std::result::Result<Source, Error>> {
         if v.cast_exact::<PyDict>().is_err() {
-            return source(key, v, list_ok);
+            return source_with(key, v, list_ok, &mut self.nested);
         }
         let id = v.as_ptr() as usize;
         if let Some((_, s)) = self.seen.get(&id) {
             return Ok(Ok(s.clone()));
         }
-        let r = source(key, v, list_ok)?;
+        let r = source_with(key, v, list_ok, &mut self.nested)?;
         if let Ok(s) = &r {
             self.seen.insert(id, (v.clone(), s.clone()));
         }

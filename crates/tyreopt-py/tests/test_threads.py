@@ -34,6 +34,45 @@ def test_evaluate_many_order_and_thread_count_independent():
         assert r.subject.tyre == s["tyre"]["name"]
 
 
+def test_dicts_read_as_json_dumps_reads_them():
+    """Option dicts are read in Rust (json.dumps only for what that does not take): the same
+    reports for numpy floats, tuples for lists, ints for floats, sub-dicts shared by shallow
+    copies, a dict object named by many scenarios; and json.dumps's errors where it raised."""
+    import json
+
+    import numpy as np
+
+    base = tyreopt.default_tyres()[1]
+    mission = tyreopt.default_missions()[1]
+    plain = [{"tyre": json.loads(json.dumps(dict(base, pressure_kpa=p))), "step_m": 200.0,
+              "mission": json.loads(json.dumps(mission))} for p in (750.0, 800.0, 850.0)]
+
+    def odd(x):
+        if isinstance(x, dict):
+            return {k: odd(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return tuple(odd(v) for v in x)
+        if isinstance(x, float):
+            return int(x) if x == int(x) else np.float64(x)
+        return x
+
+    shared = odd(base)
+    variants = [
+        [dict(shared, pressure_kpa=p) for p in (750, np.float64(800.0), 850)],  # shared sub-dicts
+        [dict(base, pressure_kpa=p) for p in (750.0, 800.0, 850.0)],
+    ]
+    ref = [r.to_json() for r in tyreopt.evaluate_many(plain, threads=2)]
+    for tyres in variants:
+        sc = [{"tyre": t, "step_m": 200.0, "mission": mission} for t in tyres]
+        assert [r.to_json() for r in tyreopt.evaluate_many(sc, threads=2)] == ref
+        assert [tyreopt.evaluate(**s).to_json() for s in sc] == ref
+    # what json.dumps refuses or writes as invalid JSON is still an input error of the key
+    for bad in (np.int64(800), float("nan"), {1: 2}):
+        with pytest.raises(tyreopt.InputError) as e:
+            tyreopt.evaluate_many([{"tyre": dict(base, pressure_kpa=bad)}])
+        assert str(e.value).startswith("scenarios[0]: ") and "tyre" in str(e.value)
+
+
 def test_gil_released_during_evaluate_many():
     sc = scenarios(40, step_m=50.0)
     count = 0

@@ -79,17 +79,19 @@ def _split(scenarios: Sequence[dict[str, Any]]) -> tuple[list[bytes], list[tuple
     (fitment options, key order)."""
     import pickle
 
-    rests, rows = [], []
+    dumps = pickle.dumps
+    fitset = _FITMENT_SET
+    rests: list[bytes] = []
+    rows: list[tuple] = []
     for i, s in enumerate(scenarios):
         if not isinstance(s, dict):
             raise _native.InputError(f"scenarios[{i}]: must be a dict of evaluate options")
-        rest, fit = {}, {}
-        for k, v in s.items():
-            if k in _FITMENT_SET:
-                fit[k] = v
-            else:
-                rest[k] = v
-        rests.append(pickle.dumps(rest, protocol=5))
+        if fitset.isdisjoint(s):
+            rest, fit = s, {}
+        else:
+            rest = {k: v for k, v in s.items() if k not in fitset}
+            fit = {k: v for k, v in s.items() if k in fitset}
+        rests.append(dumps(rest, protocol=5))
         rows.append((fit, tuple(s)))
     return rests, rows
 
@@ -140,8 +142,10 @@ def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int,
     keys = [f"tyreopt-evaluate-{token}-{i}" for i in range(len(blobs))]
     if not blobs:
         return [], order
-    # One message to the scheduler for all tasks (submit sends one per task).
-    return client.map(_run_chunk_blob, blobs, key=keys, threads=threads), order
+    # One message to the scheduler for all tasks (submit sends one per task). pure=False: the
+    # keys are given (a content hash), so dask need not tokenize the blobs as well (~3 ms
+    # per MB on the client).
+    return client.map(_run_chunk_blob, blobs, key=keys, pure=False, threads=threads), order
 
 
 def submit_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int = 64,
