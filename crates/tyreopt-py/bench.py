@@ -75,18 +75,37 @@ def best_of(k: int, f) -> float:
     return min(ts)
 
 
-def threads(n: int) -> float:
+def threads(n: int) -> dict[str, float]:
+    """evaluate_many on 1 and 2 threads (best of 3 each), and where the time goes: the phases
+    of the last call (`_native._last_evaluate_many_phases`). The serial ones (reading the
+    dicts with the GIL, grouping, finishing, making the report objects) against the CPU time
+    of the parallel ones (resolving the specs, compiling, evaluating) bound the speed-up as
+    Amdahl's law does, 1 / (s + (1 - s) / 2) for a serial share s; CPU times hardly change
+    with the machine's load, wall times do."""
     sc = scenarios(n)
     tyreopt.evaluate_many(sc[:10])
-    out = {}
+    out: dict[int, float] = {}
+    share: dict[int, float] = {}
     for k in (1, 2):
         c0 = time.process_time()
         out[k] = best_of(3, lambda: tyreopt.evaluate_many(sc, threads=k))
         cpu = (time.process_time() - c0) / 3
+        p = _native._last_evaluate_many_phases()
+        serial = p["parse_cpu"] + p["group"] + p["finish"] + p["wrap"]
+        par = p["resolve_cpu"] + p["compile_busy"] + p["evaluate_cpu"]
+        share[k] = serial / (serial + par) if serial + par > 0 else 0.0
         print(f"evaluate_many, {n} scenarios, {k} thread(s): {out[k]:.3f} s ({n/out[k]:.0f}/s), "
               f"CPU time / wall time {cpu/out[k]:.2f}")
-    print(f"  speed-up 1 -> 2 threads: {out[1]/out[2]:.2f}x")
-    return out[1] / out[2]
+        print(f"  last call's phases per scenario: serial {serial/n*1e6:.1f} µs (reading the "
+              f"dicts {p['parse_cpu']/n*1e6:.1f} µs CPU, grouping {p['group']/n*1e6:.1f}, "
+              f"finishing {p['finish']/n*1e6:.1f}, report objects {p['wrap']/n*1e6:.1f}); "
+              f"parallel, CPU: resolving {p['resolve_cpu']/n*1e6:.1f} µs, compiling "
+              f"{p['compile_busy']/n*1e6:.1f}, evaluating {p['evaluate_cpu']/n*1e6:.1f} "
+              f"(evaluate phase CPU / wall {p['evaluate_cpu']/max(p['evaluate'], 1e-9):.2f})")
+    s = share[2]
+    print(f"  speed-up 1 -> 2 threads: {out[1]/out[2]:.2f}x; serial share of the CPU time "
+          f"{s:.1%}, bounding it at {1 / (s + (1 - s) / 2):.2f}x")
+    return {"ratio": out[1] / out[2], "share": s, "bound": 1 / (s + (1 - s) / 2)}
 
 
 def _phases(client, sc: list[dict], chunk: int, idle: float) -> dict[str, float]:
@@ -203,7 +222,9 @@ def main() -> None:
     print("summary")
     print(f"  Python overhead per evaluate (median): {over['1 km road']*1e6:.1f} µs "
           f"(1 km road), {over['LongHaul']*1e6:.1f} µs (LongHaul step_m=200)")
-    print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): {thr:.2f}x")
+    print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): {thr['ratio']:.2f}x "
+          f"(serial share {thr['share']:.1%} of the CPU time, bounding it at "
+          f"{thr['bound']:.2f}x)")
     print(f"  Dask 1 -> 2 workers ({a.dask_n} evaluations, chunk {a.chunk}): median "
           f"{d['ratio']:.2f}x over {d['reps']} pairs (min {d['ratio_min']:.2f}, max "
           f"{d['ratio_max']:.2f}); {d['t1']:.2f} s -> {d['t2']:.2f} s")

@@ -297,7 +297,9 @@ impl<'py> SourceMemo<'py> {
         v: &Bound<'py, PyAny>,
         list_ok: bool,
     ) -> PyResult<std::result::Result<Source, Error>> {
-        if v.cast_exact::<PyDict>().is_err() {
+        // Only a dict held elsewhere too (beyond its scenario and this borrow) can be named
+        // again: a fresh one is not copied into the memo.
+        if v.cast_exact::<PyDict>().is_err() || v.get_refcnt() <= 2 {
             return source_with(key, v, list_ok, &mut self.nested);
         }
         let id = v.as_ptr() as usize;
@@ -332,37 +334,45 @@ pub fn parse_with<'py>(
         return Ok(Ok(o));
     };
     for (k, v) in kw.iter() {
-        let key: String = k.extract()?;
+        // Borrowed, not copied (a non-str key raises as extracting a String does).
+        let k = match k.cast_into::<PyString>() {
+            Ok(k) => k,
+            Err(e) => {
+                let s: String = e.into_inner().extract()?;
+                PyString::new(kw.py(), &s)
+            }
+        };
+        let key: &str = k.to_str()?;
         if v.is_none() {
             continue;
         }
         let r: std::result::Result<(), Error> = (|| {
-            match key.as_str() {
-                "truck" => o.truck = Some(memo.source(&key, &v, false).ok().transpose_err()?),
-                "tyre" => o.tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?),
-                "vehicle" => o.vehicle = Some(text(&key, &v)?),
+            match key {
+                "truck" => o.truck = Some(memo.source(key, &v, false).ok().transpose_err()?),
+                "tyre" => o.tyre = Some(memo.source(key, &v, true).ok().transpose_err()?),
+                "vehicle" => o.vehicle = Some(text(key, &v)?),
                 "steer_tyre" => {
-                    o.steer_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
+                    o.steer_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
                 }
                 "drive_tyre" | "rear_tyre" => {
                     if o.drive_tyre.is_some() {
                         return Err(invalid(
-                            &key,
+                            key,
                             "drive_tyre and rear_tyre are one option (rear_tyre is an alias)",
                         ));
                     }
-                    o.drive_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
+                    o.drive_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
                 }
                 "trailer_tyre" => {
-                    o.trailer_tyre = Some(memo.source(&key, &v, true).ok().transpose_err()?)
+                    o.trailer_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
                 }
                 "mission" => {
                     let items: Vec<Bound<'_, PyAny>> =
                         if v.cast::<PyList>().is_ok() || v.cast::<PyTuple>().is_ok() {
                             v.try_iter()
-                                .map_err(|e| invalid(&key, e))?
+                                .map_err(|e| invalid(key, e))?
                                 .collect::<PyResult<_>>()
-                                .map_err(|e| invalid(&key, e))?
+                                .map_err(|e| invalid(key, e))?
                         } else {
                             vec![v.clone()]
                         };
@@ -379,32 +389,32 @@ pub fn parse_with<'py>(
                         path_of(&v)
                             .ok()
                             .flatten()
-                            .ok_or_else(|| invalid(&key, "must be a file path"))?,
+                            .ok_or_else(|| invalid(key, "must be a file path"))?,
                     )
                 }
-                "payload_kg" => o.payload_kg = Some(number(&key, &v)?),
-                "load" => o.load = Some(parsed(&key, &v)?),
-                "constant_speed_kmh" => o.constant_speed_kmh = Some(number(&key, &v)?),
-                "road_height_scale" => o.road_height_scale = Some(number(&key, &v)?),
+                "payload_kg" => o.payload_kg = Some(number(key, &v)?),
+                "load" => o.load = Some(parsed(key, &v)?),
+                "constant_speed_kmh" => o.constant_speed_kmh = Some(number(key, &v)?),
+                "road_height_scale" => o.road_height_scale = Some(number(key, &v)?),
                 "roughness" => {
                     o.roughness = Some(if v.cast::<PyString>().is_ok() {
-                        text(&key, &v)?
+                        text(key, &v)?
                     } else {
-                        number(&key, &v)?.to_string()
+                        number(key, &v)?.to_string()
                     })
                 }
-                "rrc_model" => o.rrc_model = Some(parsed(&key, &v)?),
-                "rrc_policy" => o.rrc_policy = Some(parsed(&key, &v)?),
+                "rrc_model" => o.rrc_model = Some(parsed(key, &v)?),
+                "rrc_policy" => o.rrc_policy = Some(parsed(key, &v)?),
                 "rrc_samples" => {
                     o.rrc_samples = Some(
                         path_of(&v)
                             .ok()
                             .flatten()
-                            .ok_or_else(|| invalid(&key, "must be a file path"))?,
+                            .ok_or_else(|| invalid(key, "must be a file path"))?,
                     )
                 }
-                "shift" => o.shift = Some(parsed(&key, &v)?),
-                "step_m" => o.step_m = Some(number(&key, &v)?),
+                "shift" => o.shift = Some(parsed(key, &v)?),
+                "step_m" => o.step_m = Some(number(key, &v)?),
                 other if extra_ok.contains(&other) => {}
                 other => {
                     return Err(invalid(
