@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
 use tyreopt::scenario::{self, Options};
 use tyreopt::{Error, FitmentSpec, MissionSpec, TruckSpec, TyreSpec};
 
@@ -452,7 +453,8 @@ pub struct SpecCache {
     trucks: HashMap<Source, TruckSpec>,
     tyres: HashMap<Source, Vec<TyreSpec>>,
     missions: HashMap<Source, MissionSpec>,
-    /// The embedded vehicles by name (the default truck under `None`).
+    /// The embedded vehicles by name (the default truck under `None`), from the process-wide
+    /// parse.
     vehicles: HashMap<Option<String>, TruckSpec>,
     default_tyres: Option<Vec<TyreSpec>>,
     default_missions: Option<Vec<MissionSpec>>,
@@ -501,15 +503,29 @@ impl SpecCache {
         Ok(t)
     }
 
-    /// An embedded vehicle by name, `None`: the default truck (each parsed once).
+    /// An embedded vehicle by name, `None`: the default truck (parsed once per process).
     fn vehicle(&mut self, name: Option<&str>) -> tyreopt::Result<TruckSpec> {
         let key = name.map(str::to_string);
         if let Some(t) = self.vehicles.get(&key) {
             return Ok(t.clone());
         }
-        let t = match name {
-            Some(v) => scenario::embedded_vehicle(v)?,
-            None => scenario::default_truck()?,
+        static PARSED: Mutex<Vec<(Option<String>, TruckSpec)>> = Mutex::new(Vec::new());
+        let known = PARSED
+            .lock()
+            .ok()
+            .and_then(|p| p.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone()));
+        let t = match known {
+            Some(t) => t,
+            None => {
+                let t = match name {
+                    Some(v) => scenario::embedded_vehicle(v)?,
+                    None => scenario::default_truck()?,
+                };
+                if let Ok(mut p) = PARSED.lock() {
+                    p.push((key.clone(), t.clone()));
+                }
+                t
+            }
         };
         self.vehicles.insert(key, t.clone());
         Ok(t)
@@ -517,14 +533,17 @@ impl SpecCache {
 
     fn default_tyres(&mut self) -> tyreopt::Result<Vec<TyreSpec>> {
         if self.default_tyres.is_none() {
-            self.default_tyres = Some(scenario::default_tyres()?);
+            self.default_tyres = Some(embedded_once(&DEFAULT_TYRES, scenario::default_tyres)?);
         }
         Ok(self.default_tyres.clone().unwrap_or_default())
     }
 
     fn default_missions(&mut self) -> tyreopt::Result<Vec<MissionSpec>> {
         if self.default_missions.is_none() {
-            self.default_missions = Some(scenario::default_missions()?);
+            self.default_missions = Some(embedded_once(
+                &DEFAULT_MISSIONS,
+                scenario::default_missions,
+            )?);
         }
         Ok(self.default_missions.clone().unwrap_or_default())
     }
@@ -540,6 +559,22 @@ impl SpecCache {
         self.missions.insert(s.clone(), m.clone());
         Ok(m)
     }
+}
+
+static DEFAULT_TYRES: OnceLock<Vec<TyreSpec>> = OnceLock::new();
+static DEFAULT_MISSIONS: OnceLock<Vec<MissionSpec>> = OnceLock::new();
+
+/// Embedded (compiled-in) specs parsed once per process: `evaluate` parsed the default truck,
+/// tyres and missions' TOML on every call. An error is not remembered (it recurs).
+fn embedded_once<T: Clone>(
+    cell: &OnceLock<T>,
+    parse: impl FnOnce() -> tyreopt::Result<T>,
+) -> tyreopt::Result<T> {
+    if let Some(v) = cell.get() {
+        return Ok(v.clone());
+    }
+    let v = parse()?;
+    Ok(cell.get_or_init(|| v).clone())
 }
 
 /// How a tyre or catalogue source is named in messages, as the CLI names it: its path, data
