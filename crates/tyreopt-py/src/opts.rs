@@ -77,6 +77,11 @@ fn path_of(v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     if let Ok(s) = v.cast::<PyString>() {
         return Ok(Some(s.to_str()?.to_string()));
     }
+    // A plain dict or list has no __fspath__ (asking raises and clears an AttributeError,
+    // ~1 µs per option of every scenario).
+    if v.cast_exact::<PyDict>().is_ok() || v.cast_exact::<PyList>().is_ok() {
+        return Ok(None);
+    }
     // os.PathLike
     if v.hasattr("__fspath__")? {
         let p = v.call_method0("__fspath__")?;
