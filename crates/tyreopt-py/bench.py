@@ -87,9 +87,11 @@ def threads(n: int) -> dict[str, float]:
     out: dict[int, float] = {}
     share: dict[int, float] = {}
     for k in (1, 2):
-        c0 = time.process_time()
+        # CPU time / wall time over the same three runs (the best run's wall time against the
+        # mean CPU time read high, e.g. 1.10 on 1 thread, when the runs' times vary).
+        c0, w0 = time.process_time(), time.perf_counter()
         out[k] = best_of(3, lambda: tyreopt.evaluate_many(sc, threads=k))
-        cpu = (time.process_time() - c0) / 3
+        cpu = (time.process_time() - c0) / (time.perf_counter() - w0) * out[k]
         p = _native._last_evaluate_many_phases()
         serial = p["parse_cpu"] + p["group"] + p["finish"] + p["wrap"]
         par = p["resolve_cpu"] + p["compile_busy"] + p["evaluate_cpu"]
