@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
 use tyreopt::scenario::{self, Options};
 use tyreopt::{Error, FitmentSpec, MissionSpec, TruckSpec, TyreSpec};
 
@@ -76,6 +77,11 @@ fn path_of(v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     if let Ok(s) = v.cast::<PyString>() {
         return Ok(Some(s.to_str()?.to_string()));
     }
+    // A plain dict or list has no __fspath__ (asking raises and clears an AttributeError,
+    // ~1 µs per option of every scenario).
+    if v.cast_exact::<PyDict>().is_ok() || v.cast_exact::<PyList>().is_ok() {
+        return Ok(None);
+    }
     // os.PathLike
     if v.hasattr("__fspath__")? {
         let p = v.call_method0("__fspath__")?;
@@ -86,9 +92,143 @@ fn path_of(v: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     Ok(None)
 }
 
-fn json_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
+/// The JSON texts of nested dicts and lists already written (by identity, each kept alive
+/// here), for those referenced from elsewhere too: the sub-tables of a tyre dict that many
+/// scenarios share through shallow copies (`dict(base, pressure_kpa=p)`) are written once.
+pub type Nested<'py> = HashMap<usize, (Bound<'py, PyAny>, Vec<u8>)>;
+
+fn json_text<'py>(v: &Bound<'py, PyAny>, nested: &mut Nested<'py>) -> PyResult<String> {
+    let mut out = Vec::with_capacity(2048);
+    if write_json(v, &mut out, 0, nested)? {
+        // Only UTF-8 pieces were written (str contents, numbers, punctuation).
+        if let Ok(t) = String::from_utf8(out) {
+            return Ok(t);
+        }
+    }
     let json = v.py().import("json")?;
     json.call_method1("dumps", (v,))?.extract()
+}
+
+/// Nesting deeper than this goes to `json.dumps` (which raises on cycles and deep nesting).
+const MAX_DEPTH: usize = 64;
+
+/// Write `v` as compact JSON text when it holds only what `json.dumps` writes the same way
+/// without running Python code: exact dicts with str keys, exact lists, tuples (as lists),
+/// str, bool, None, ints of 64 bits and finite floats (subclasses of the three by value, as
+/// `json.dumps` takes them). Returns false when it holds anything else (NaN, a big int, a
+/// non-str key, another type): then `json.dumps` decides, as it always did. The text differs
+/// from `json.dumps`'s only in spacing and float notation, both the same values. This is
+/// what `evaluate_many` spends with the GIL held per scenario, so it is kept lean: about 2.5x
+/// faster than `json.dumps` (whose float repr dominates), and a shared nested dict (in
+/// `nested`) is written once.
+fn write_json<'py>(
+    v: &Bound<'py, PyAny>,
+    out: &mut Vec<u8>,
+    depth: usize,
+    nested: &mut Nested<'py>,
+) -> PyResult<bool> {
+    if depth > MAX_DEPTH {
+        return Ok(false);
+    }
+    // A nested container held elsewhere too (beyond its parent and this borrow): maybe shared
+    // by other scenarios, so its text is remembered.
+    let shared = depth > 0
+        && v.get_refcnt() > 2
+        && (v.cast_exact::<PyDict>().is_ok() || v.cast_exact::<PyList>().is_ok());
+    if shared {
+        if let Some((_, t)) = nested.get(&(v.as_ptr() as usize)) {
+            out.extend_from_slice(t);
+            return Ok(true);
+        }
+        let start = out.len();
+        if !write_value(v, out, depth, nested)? {
+            return Ok(false);
+        }
+        let t = out[start..].to_vec();
+        nested.insert(v.as_ptr() as usize, (v.clone(), t));
+        return Ok(true);
+    }
+    write_value(v, out, depth, nested)
+}
+
+fn write_value<'py>(
+    v: &Bound<'py, PyAny>,
+    out: &mut Vec<u8>,
+    depth: usize,
+    nested: &mut Nested<'py>,
+) -> PyResult<bool> {
+    use pyo3::types::{PyBool, PyFloat, PyInt};
+    if v.is_none() {
+        out.extend_from_slice(b"null");
+    } else if let Ok(b) = v.cast::<PyBool>() {
+        out.extend_from_slice(if b.is_true() { b"true" } else { b"false" });
+    } else if let Ok(s) = v.cast::<PyString>() {
+        let Ok(s) = s.to_str() else {
+            return Ok(false);
+        };
+        if serde_json::to_writer(&mut *out, s).is_err() {
+            return Ok(false);
+        }
+    } else if v.cast::<PyInt>().is_ok() {
+        if let Ok(i) = v.extract::<i64>() {
+            out.extend_from_slice(i.to_string().as_bytes());
+        } else if let Ok(u) = v.extract::<u64>() {
+            out.extend_from_slice(u.to_string().as_bytes());
+        } else {
+            return Ok(false);
+        }
+    } else if let Ok(f) = v.cast::<PyFloat>() {
+        let x = f.value();
+        if !x.is_finite() || serde_json::to_writer(&mut *out, &x).is_err() {
+            return Ok(false);
+        }
+    } else if let Ok(l) = v.cast_exact::<PyList>() {
+        out.push(b'[');
+        for (i, it) in l.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            if !write_json(&it, out, depth + 1, nested)? {
+                return Ok(false);
+            }
+        }
+        out.push(b']');
+    } else if let Ok(t) = v.cast_exact::<PyTuple>() {
+        out.push(b'[');
+        for (i, it) in t.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            if !write_json(&it, out, depth + 1, nested)? {
+                return Ok(false);
+            }
+        }
+        out.push(b']');
+    } else if let Ok(d) = v.cast_exact::<PyDict>() {
+        out.push(b'{');
+        for (i, (k, it)) in d.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            let Ok(k) = k.cast::<PyString>() else {
+                return Ok(false);
+            };
+            let Ok(k) = k.to_str() else {
+                return Ok(false);
+            };
+            if serde_json::to_writer(&mut *out, k).is_err() {
+                return Ok(false);
+            }
+            out.push(b':');
+            if !write_json(&it, out, depth + 1, nested)? {
+                return Ok(false);
+            }
+        }
+        out.push(b'}');
+    } else {
+        return Ok(false);
+    }
+    Ok(true)
 }
 
 /// A truck/tyre/mission argument: a path (str or os.PathLike) or a dict (tyres: also a list).
@@ -97,11 +237,21 @@ pub fn source(
     v: &Bound<'_, PyAny>,
     list_ok: bool,
 ) -> PyResult<std::result::Result<Source, Error>> {
+    source_with(key, v, list_ok, &mut Nested::new())
+}
+
+/// [`source`], reusing the texts of shared nested dicts in `nested`.
+fn source_with<'py>(
+    key: &str,
+    v: &Bound<'py, PyAny>,
+    list_ok: bool,
+    nested: &mut Nested<'py>,
+) -> PyResult<std::result::Result<Source, Error>> {
     if let Some(p) = path_of(v)? {
         return Ok(Ok(Source::Path(PathBuf::from(p))));
     }
     if v.cast::<PyDict>().is_ok() || (list_ok && v.cast::<PyList>().is_ok()) {
-        return Ok(match json_text(v) {
+        return Ok(match json_text(v, nested) {
             Ok(t) => Ok(Source::Json(t)),
             Err(e) => Err(invalid(key, format!("not JSON-like data: {e}"))),
         });
@@ -136,51 +286,105 @@ fn parsed<T: std::str::FromStr<Err: std::fmt::Display>>(
     text(key, v)?.parse::<T>().map_err(|e| invalid(key, e))
 }
 
+/// The sources of the dicts already read (by identity, each kept alive here): many scenarios
+/// of one `evaluate_many` usually share their truck, mission or tyre dict objects.
+#[derive(Default)]
+pub struct SourceMemo<'py> {
+    seen: HashMap<usize, (Bound<'py, PyAny>, Source)>,
+    nested: Nested<'py>,
+}
+
+impl<'py> SourceMemo<'py> {
+    /// [`source`], remembered for exact dicts (whose reading runs no Python code, so the same
+    /// object gives the same text while the GIL is held).
+    fn source(
+        &mut self,
+        key: &str,
+        v: &Bound<'py, PyAny>,
+        list_ok: bool,
+    ) -> PyResult<std::result::Result<Source, Error>> {
+        // Only a dict held elsewhere too (beyond its scenario and this borrow) can be named
+        // again: a fresh one is not copied into the memo.
+        if v.cast_exact::<PyDict>().is_err() || v.get_refcnt() <= 2 {
+            return source_with(key, v, list_ok, &mut self.nested);
+        }
+        let id = v.as_ptr() as usize;
+        if let Some((_, s)) = self.seen.get(&id) {
+            return Ok(Ok(s.clone()));
+        }
+        let r = source_with(key, v, list_ok, &mut self.nested)?;
+        if let Ok(s) = &r {
+            self.seen.insert(id, (v.clone(), s.clone()));
+        }
+        Ok(r)
+    }
+}
+
 /// Parse keyword arguments. The outer `PyResult` is a Python failure (rare); the inner one an
 /// input error with a one-line message naming the key.
 pub fn parse(
     kwargs: Option<&Bound<'_, PyDict>>,
     extra_ok: &[&str],
 ) -> PyResult<std::result::Result<Opts, Error>> {
+    parse_with(kwargs, extra_ok, &mut SourceMemo::default())
+}
+
+/// [`parse`], reusing the sources of dicts `memo` has read.
+pub fn parse_with<'py>(
+    kwargs: Option<&Bound<'py, PyDict>>,
+    extra_ok: &[&str],
+    memo: &mut SourceMemo<'py>,
+) -> PyResult<std::result::Result<Opts, Error>> {
     let mut o = Opts::default();
     let Some(kw) = kwargs else {
         return Ok(Ok(o));
     };
     for (k, v) in kw.iter() {
-        let key: String = k.extract()?;
+        // Borrowed, not copied (a non-str key raises as extracting a String does).
+        let k = match k.cast_into::<PyString>() {
+            Ok(k) => k,
+            Err(e) => {
+                let s: String = e.into_inner().extract()?;
+                PyString::new(kw.py(), &s)
+            }
+        };
+        let key: &str = k.to_str()?;
         if v.is_none() {
             continue;
         }
         let r: std::result::Result<(), Error> = (|| {
-            match key.as_str() {
-                "truck" => o.truck = Some(source(&key, &v, false).ok().transpose_err()?),
-                "tyre" => o.tyre = Some(source(&key, &v, true).ok().transpose_err()?),
-                "vehicle" => o.vehicle = Some(text(&key, &v)?),
-                "steer_tyre" => o.steer_tyre = Some(source(&key, &v, true).ok().transpose_err()?),
+            match key {
+                "truck" => o.truck = Some(memo.source(key, &v, false).ok().transpose_err()?),
+                "tyre" => o.tyre = Some(memo.source(key, &v, true).ok().transpose_err()?),
+                "vehicle" => o.vehicle = Some(text(key, &v)?),
+                "steer_tyre" => {
+                    o.steer_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
+                }
                 "drive_tyre" | "rear_tyre" => {
                     if o.drive_tyre.is_some() {
                         return Err(invalid(
-                            &key,
+                            key,
                             "drive_tyre and rear_tyre are one option (rear_tyre is an alias)",
                         ));
                     }
-                    o.drive_tyre = Some(source(&key, &v, true).ok().transpose_err()?)
+                    o.drive_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
                 }
                 "trailer_tyre" => {
-                    o.trailer_tyre = Some(source(&key, &v, true).ok().transpose_err()?)
+                    o.trailer_tyre = Some(memo.source(key, &v, true).ok().transpose_err()?)
                 }
                 "mission" => {
                     let items: Vec<Bound<'_, PyAny>> =
                         if v.cast::<PyList>().is_ok() || v.cast::<PyTuple>().is_ok() {
                             v.try_iter()
-                                .map_err(|e| invalid(&key, e))?
+                                .map_err(|e| invalid(key, e))?
                                 .collect::<PyResult<_>>()
-                                .map_err(|e| invalid(&key, e))?
+                                .map_err(|e| invalid(key, e))?
                         } else {
                             vec![v.clone()]
                         };
                     for (i, it) in items.iter().enumerate() {
-                        let s = source(&format!("{key}[{i}]"), it, false)
+                        let s = memo
+                            .source(&format!("{key}[{i}]"), it, false)
                             .ok()
                             .transpose_err()?;
                         o.mission.push(s);
@@ -191,32 +395,32 @@ pub fn parse(
                         path_of(&v)
                             .ok()
                             .flatten()
-                            .ok_or_else(|| invalid(&key, "must be a file path"))?,
+                            .ok_or_else(|| invalid(key, "must be a file path"))?,
                     )
                 }
-                "payload_kg" => o.payload_kg = Some(number(&key, &v)?),
-                "load" => o.load = Some(parsed(&key, &v)?),
-                "constant_speed_kmh" => o.constant_speed_kmh = Some(number(&key, &v)?),
-                "road_height_scale" => o.road_height_scale = Some(number(&key, &v)?),
+                "payload_kg" => o.payload_kg = Some(number(key, &v)?),
+                "load" => o.load = Some(parsed(key, &v)?),
+                "constant_speed_kmh" => o.constant_speed_kmh = Some(number(key, &v)?),
+                "road_height_scale" => o.road_height_scale = Some(number(key, &v)?),
                 "roughness" => {
                     o.roughness = Some(if v.cast::<PyString>().is_ok() {
-                        text(&key, &v)?
+                        text(key, &v)?
                     } else {
-                        number(&key, &v)?.to_string()
+                        number(key, &v)?.to_string()
                     })
                 }
-                "rrc_model" => o.rrc_model = Some(parsed(&key, &v)?),
-                "rrc_policy" => o.rrc_policy = Some(parsed(&key, &v)?),
+                "rrc_model" => o.rrc_model = Some(parsed(key, &v)?),
+                "rrc_policy" => o.rrc_policy = Some(parsed(key, &v)?),
                 "rrc_samples" => {
                     o.rrc_samples = Some(
                         path_of(&v)
                             .ok()
                             .flatten()
-                            .ok_or_else(|| invalid(&key, "must be a file path"))?,
+                            .ok_or_else(|| invalid(key, "must be a file path"))?,
                     )
                 }
-                "shift" => o.shift = Some(parsed(&key, &v)?),
-                "step_m" => o.step_m = Some(number(&key, &v)?),
+                "shift" => o.shift = Some(parsed(key, &v)?),
+                "step_m" => o.step_m = Some(number(key, &v)?),
                 other if extra_ok.contains(&other) => {}
                 other => {
                     return Err(invalid(
@@ -254,6 +458,11 @@ pub struct SpecCache {
     trucks: HashMap<Source, TruckSpec>,
     tyres: HashMap<Source, Vec<TyreSpec>>,
     missions: HashMap<Source, MissionSpec>,
+    /// The embedded vehicles by name (the default truck under `None`), from the process-wide
+    /// parse.
+    vehicles: HashMap<Option<String>, TruckSpec>,
+    default_tyres: Option<Vec<TyreSpec>>,
+    default_missions: Option<Vec<MissionSpec>>,
 }
 
 fn from_json<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> tyreopt::Result<T> {
@@ -299,6 +508,51 @@ impl SpecCache {
         Ok(t)
     }
 
+    /// An embedded vehicle by name, `None`: the default truck (parsed once per process).
+    fn vehicle(&mut self, name: Option<&str>) -> tyreopt::Result<TruckSpec> {
+        let key = name.map(str::to_string);
+        if let Some(t) = self.vehicles.get(&key) {
+            return Ok(t.clone());
+        }
+        static PARSED: Mutex<Vec<(Option<String>, TruckSpec)>> = Mutex::new(Vec::new());
+        let known = PARSED
+            .lock()
+            .ok()
+            .and_then(|p| p.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone()));
+        let t = match known {
+            Some(t) => t,
+            None => {
+                let t = match name {
+                    Some(v) => scenario::embedded_vehicle(v)?,
+                    None => scenario::default_truck()?,
+                };
+                if let Ok(mut p) = PARSED.lock() {
+                    p.push((key.clone(), t.clone()));
+                }
+                t
+            }
+        };
+        self.vehicles.insert(key, t.clone());
+        Ok(t)
+    }
+
+    fn default_tyres(&mut self) -> tyreopt::Result<Vec<TyreSpec>> {
+        if self.default_tyres.is_none() {
+            self.default_tyres = Some(embedded_once(&DEFAULT_TYRES, scenario::default_tyres)?);
+        }
+        Ok(self.default_tyres.clone().unwrap_or_default())
+    }
+
+    fn default_missions(&mut self) -> tyreopt::Result<Vec<MissionSpec>> {
+        if self.default_missions.is_none() {
+            self.default_missions = Some(embedded_once(
+                &DEFAULT_MISSIONS,
+                scenario::default_missions,
+            )?);
+        }
+        Ok(self.default_missions.clone().unwrap_or_default())
+    }
+
     fn mission(&mut self, s: &Source) -> tyreopt::Result<MissionSpec> {
         if let Some(m) = self.missions.get(s) {
             return Ok(m.clone());
@@ -310,6 +564,22 @@ impl SpecCache {
         self.missions.insert(s.clone(), m.clone());
         Ok(m)
     }
+}
+
+static DEFAULT_TYRES: OnceLock<Vec<TyreSpec>> = OnceLock::new();
+static DEFAULT_MISSIONS: OnceLock<Vec<MissionSpec>> = OnceLock::new();
+
+/// Embedded (compiled-in) specs parsed once per process: `evaluate` parsed the default truck,
+/// tyres and missions' TOML on every call. An error is not remembered (it recurs).
+fn embedded_once<T: Clone>(
+    cell: &OnceLock<T>,
+    parse: impl FnOnce() -> tyreopt::Result<T>,
+) -> tyreopt::Result<T> {
+    if let Some(v) = cell.get() {
+        return Ok(v.clone());
+    }
+    let v = parse()?;
+    Ok(cell.get_or_init(|| v).clone())
 }
 
 /// How a tyre or catalogue source is named in messages, as the CLI names it: its path, data
@@ -367,15 +637,15 @@ impl Opts {
                 ));
             }
             (Some(s), None) => cache.truck(s)?,
-            (None, Some(v)) => scenario::embedded_vehicle(v)?,
-            (None, None) => scenario::default_truck()?,
+            (None, Some(v)) => cache.vehicle(Some(v))?,
+            (None, None) => cache.vehicle(None)?,
         };
         let tyres = match &self.tyre {
             Some(s) => cache.tyres(s)?,
-            None => scenario::default_tyres()?,
+            None => cache.default_tyres()?,
         };
         let mut missions = if self.mission.is_empty() {
-            let d = scenario::default_missions()?;
+            let d = cache.default_missions()?;
             if all_missions { d } else { vec![d[0].clone()] }
         } else {
             self.mission
