@@ -410,7 +410,9 @@ def one_tyre_file(tmp_path, i: int):
 
 def test_tractor_semitrailer_equals_cli(tmp_path):
     """vehicle= and a per-position trailer tyre: the CLI's --vehicle and --trailer-tyre."""
-    assert tyreopt.vehicles() == ["rigid-18t", "rigid-12t", "tractor-semitrailer-40t"]
+    # the same vehicles, in the same order, as the CLI's `tyreopt vehicles`
+    assert tyreopt.vehicles() == [v["vehicle"] for v in cli_json("vehicles", "--format", "json")]
+    assert "tractor-semitrailer-40t" in tyreopt.vehicles()
     v = "tractor-semitrailer-40t"
     step = ["--step-m", "200"]
     r = tyreopt.evaluate(vehicle=v, step_m=200)

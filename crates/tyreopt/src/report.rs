@@ -167,6 +167,52 @@ pub struct Wear {
     /// What the `lateral` share stands for: the road's curvature, or the mission's assumed
     /// lateral-acceleration allowance on a road without curvature (VECTO cycles have none).
     pub lateral_source: String,
+    /// The worst-wearing axle group of each position (`steer`, `drive`, `tag`, `trailer`, in
+    /// the vehicle's order), for vehicles with more axle groups than the rigid's steer and drive
+    /// (whose `front_*` and `rear_*` say it all; absent then).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by_position: Option<Vec<PositionWear>>,
+}
+
+/// The worst-wearing axle group at one position.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PositionWear {
+    /// `steer`, `drive`, `tag` or `trailer`.
+    pub position: String,
+    /// The group's unit (`rigid`, `tractor`, `semitrailer`, `drawbar-trailer`).
+    pub unit: String,
+    /// The group's tyre.
+    pub tyre: String,
+    /// Wear [mm/100 km].
+    pub wear_mm_per_100km: f64,
+    /// Life to the minimum depth \[km\].
+    pub life_km: f64,
+}
+
+impl PositionWear {
+    /// The worst group of each position among `axles`, positions in their first order; `None`
+    /// for two groups or fewer (a rigid's steer and drive).
+    pub fn worst_of(axles: &[AxleReport]) -> Option<Vec<PositionWear>> {
+        if axles.len() <= 2 {
+            return None;
+        }
+        let mut out: Vec<PositionWear> = Vec::new();
+        for a in axles {
+            let w = PositionWear {
+                position: a.position.clone(),
+                unit: a.unit.clone(),
+                tyre: a.tyre.clone(),
+                wear_mm_per_100km: a.wear_mm_per_100km,
+                life_km: a.life_km,
+            };
+            match out.iter_mut().find(|p| p.position == a.position) {
+                Some(p) if a.wear_mm_per_100km > p.wear_mm_per_100km => *p = w,
+                Some(_) => {}
+                None => out.push(w),
+            }
+        }
+        Some(out)
+    }
 }
 
 /// Shares of an axle's wear by the slip that causes it [-].

@@ -125,3 +125,40 @@ fn a_drawbar_trailer_refuses_vecto_shares_and_one_axle() {
     let e = t.validate().unwrap_err().to_string();
     assert!(e.contains("truck.semitrailer.axle_shares"), "{e}");
 }
+
+/// `wear.by_position` gives each position's worst-wearing axle group, recomputed here from
+/// `axles[]`; the two-axle rigid has none (its `front_*`/`rear_*` say it all).
+#[test]
+fn wear_by_position_is_the_worst_group_of_each_position() {
+    assert!(
+        eval(&scenario("rigid-18t", 11_000.0))
+            .wear
+            .by_position
+            .is_none()
+    );
+    for (v, p) in [
+        (DRAWBAR, 23_600.0),
+        ("tractor-semitrailer-40t", 19_300.0),
+        ("tractor-6x2-tag-semitrailer", 19_300.0),
+    ] {
+        let r = eval(&scenario(v, p));
+        let by = r.wear.by_position.clone().unwrap();
+        let mut positions: Vec<&str> = r.axles.iter().map(|a| a.position.as_str()).collect();
+        positions.dedup();
+        assert_eq!(
+            by.iter().map(|w| w.position.as_str()).collect::<Vec<_>>(),
+            positions,
+            "{v}"
+        );
+        for w in &by {
+            let worst = r
+                .axles
+                .iter()
+                .filter(|a| a.position == w.position)
+                .map(|a| a.wear_mm_per_100km)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(w.wear_mm_per_100km, worst, "{v} {}", w.position);
+        }
+        assert_eq!(by[0].wear_mm_per_100km, r.wear.front_mm_per_100km);
+    }
+}

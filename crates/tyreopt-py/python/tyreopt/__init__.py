@@ -126,7 +126,9 @@ class Report:
     (``limits``: load capacity, axle loads, pressure, speed, packaging per axle position, with
     ``trailer`` for a semitrailer; ``startability``, ``startability_wet`` [% grade],
     ``handling`` [deg/g], ``ride`` [m/s²]), ``feasible``, ``violations``, ``gear_shifts``,
-    ``warnings``, ``axles`` (one dict per axle group: ``position`` steer/drive/trailer,
+    ``traction_interruption`` (VECTO's AMT only: ``shifts``, ``clutch_open_s`` [s],
+    ``delay_s`` [s]; absent otherwise), ``warnings``, ``axles`` (one dict per axle group:
+    ``position`` steer/drive/tag/trailer,
     ``unit``, ``axles``, ``tyres``, ``load_kg``, ``load_per_tyre_kg`` [kg], ``tyre``,
     ``rrc_model``, ``rrc_mean`` [-], ``wear_mm_per_100km``, ``life_km``, ``surface_temp_c``,
     ``tyre_cost_per_100km``).

@@ -62,6 +62,9 @@ class Report:
     constraints: Section
     violations: list[str]
     gear_shifts: int
+    # VECTO's AMT only (shift "vecto-amt"): shifts, clutch_open_s [s], delay_s [s]; for the
+    # other strategies the key is absent and the attribute raises AttributeError
+    traction_interruption: Section
     warnings: list[str]
     axles: list[dict[str, Any]]
     @property

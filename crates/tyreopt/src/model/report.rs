@@ -261,6 +261,7 @@ impl PreparedFitment<'_> {
                 front_sources: WearShares::of(&d.wear_front_sources),
                 rear_sources: WearShares::of(&d.wear_rear_sources),
                 lateral_source: c.lateral_source.clone(),
+                by_position: crate::report::PositionWear::worst_of(&axles),
             },
             cost: Cost {
                 currency: e.currency.clone(),
