@@ -197,9 +197,36 @@ pub(crate) fn breakdown(
     }
 }
 
-/// Add a semitrailer's tyres to a breakdown (eq 32 over every tyre of the vehicle): in the
-/// thesis's mode at the front tyre's per-tyre cost (eq 32 has one tyre model), per axle at the
-/// trailer tyre's own wear, price and usable depth.
+/// The tyre cost of a further axle group [currency/100 km] (eq 32 over every tyre of the
+/// vehicle): in the thesis's mode at the front tyre's per-tyre cost (eq 32 has one tyre model),
+/// per axle at the group's own wear, price and usable depth.
+fn extra_group_cost(economics: &Economics, front: &AxleTyreCost, group: &AxleTyreCost) -> f64 {
+    match economics.mode {
+        CostMode::Thesis => {
+            tyre_cost_per_100km(
+                front.wear_mm_per_100km,
+                front.new_tread_depth_mm,
+                front.tyre_price,
+                1,
+            ) * f64::from(group.tyre_count)
+        }
+        CostMode::PerAxle => tyre_cost_per_100km(
+            group.wear_mm_per_100km,
+            group.new_tread_depth_mm - group.min_tread_depth_mm,
+            group.tyre_price,
+            group.tyre_count,
+        ),
+    }
+}
+
+/// Add `t` [currency/100 km] of tyre cost to the totals of `cb`.
+fn add_to_totals(cb: &mut CostBreakdown, t: f64, payload_t: f64) {
+    cb.tyre_per_100km += t;
+    cb.total_per_100km = cb.fuel_per_100km + cb.tyre_per_100km;
+    cb.per_tonne_km = (payload_t > 0.0).then(|| cb.total_per_100km / (payload_t * 100.0));
+}
+
+/// Add a trailer's tyres to a breakdown ([`extra_group_cost`]).
 pub(crate) fn add_trailer(
     cb: &mut CostBreakdown,
     economics: &Economics,
@@ -207,26 +234,9 @@ pub(crate) fn add_trailer(
     trailer: &AxleTyreCost,
     payload_t: f64,
 ) {
-    let t = match economics.mode {
-        CostMode::Thesis => {
-            tyre_cost_per_100km(
-                front.wear_mm_per_100km,
-                front.new_tread_depth_mm,
-                front.tyre_price,
-                1,
-            ) * f64::from(trailer.tyre_count)
-        }
-        CostMode::PerAxle => tyre_cost_per_100km(
-            trailer.wear_mm_per_100km,
-            trailer.new_tread_depth_mm - trailer.min_tread_depth_mm,
-            trailer.tyre_price,
-            trailer.tyre_count,
-        ),
-    };
+    let t = extra_group_cost(economics, front, trailer);
     cb.tyre_trailer_per_100km = t;
-    cb.tyre_per_100km += t;
-    cb.total_per_100km = cb.fuel_per_100km + cb.tyre_per_100km;
-    cb.per_tonne_km = (payload_t > 0.0).then(|| cb.total_per_100km / (payload_t * 100.0));
+    add_to_totals(cb, t, payload_t);
 }
 
 /// Add one further rear-group axle's tyres (a tag or second drive axle) to the rear position's
@@ -239,26 +249,9 @@ pub(crate) fn add_rear_axle(
     axle: &AxleTyreCost,
     payload_t: f64,
 ) -> f64 {
-    let t = match economics.mode {
-        CostMode::Thesis => {
-            tyre_cost_per_100km(
-                front.wear_mm_per_100km,
-                front.new_tread_depth_mm,
-                front.tyre_price,
-                1,
-            ) * f64::from(axle.tyre_count)
-        }
-        CostMode::PerAxle => tyre_cost_per_100km(
-            axle.wear_mm_per_100km,
-            axle.new_tread_depth_mm - axle.min_tread_depth_mm,
-            axle.tyre_price,
-            axle.tyre_count,
-        ),
-    };
+    let t = extra_group_cost(economics, front, axle);
     cb.tyre_rear_per_100km += t;
-    cb.tyre_per_100km += t;
-    cb.total_per_100km = cb.fuel_per_100km + cb.tyre_per_100km;
-    cb.per_tonne_km = (payload_t > 0.0).then(|| cb.total_per_100km / (payload_t * 100.0));
+    add_to_totals(cb, t, payload_t);
     t
 }
 
