@@ -16,11 +16,13 @@ pub struct EvaluateArgs {
     /// Write the per-step trace as CSV to this file.
     #[arg(long)]
     pub trace: Option<PathBuf>,
-    /// A VECTO declaration job (`.vecto`, group 5 4x2 tractor): vehicle (all axles, RRC and
-    /// Fz_ISO per axle, twin tyres), engine and gearbox from its files, VECTO's standard
-    /// semitrailer and trailer tyre, declaration auxiliaries and cross-wind CdA, VECTO's driver
-    /// (look-ahead coasting; overspeed 5 km/h if the job's mode is Overspeed); LongHaul at
-    /// --payload-kg (default the reference 19 300 kg) unless --road/--vdri names a cycle.
+    /// A VECTO declaration job (`.vecto`, a group 5 4x2 tractor or a group 2 4x2 rigid): vehicle
+    /// (all axles, RRC and Fz_ISO per axle, twin tyres), engine and gearbox from its files,
+    /// VECTO's standard trailer and trailer tyre, declaration auxiliaries and cross-wind CdA,
+    /// VECTO's driver (look-ahead coasting; overspeed 5 km/h if the job's mode is Overspeed) and
+    /// AMT with its traction interruption; LongHaul at --payload-kg (default the group's
+    /// reference payload: 19 300 kg for group 5, 9 866 kg for the generic Class 2) unless
+    /// --road/--vdri names a cycle.
     #[arg(long, value_name = "FILE.vecto", conflicts_with_all = ["truck", "vehicle", "tyre", "mission"])]
     pub vecto_job: Option<PathBuf>,
     /// With --vecto-job: a TOML `[files]` table of file names the VECTO files write → paths, for
@@ -37,9 +39,10 @@ pub struct EvaluateArgs {
 fn vecto_job(a: &EvaluateArgs, job: &std::path::Path) -> Result<tyreopt::Report> {
     use tyreopt::formats::vecto_vehicle::*;
     let sa = &a.scenario;
-    let payload = sa
-        .payload_kg
-        .unwrap_or(GROUP5_LONGHAUL_REFERENCE_PAYLOAD_KG);
+    let payload = match sa.payload_kg {
+        Some(p) => p,
+        None => vecto_job_declaration(job)?.reference_payload_kg(),
+    };
     let road = match &sa.road {
         Some(p) => p
             .to_str()

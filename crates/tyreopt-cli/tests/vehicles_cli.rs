@@ -212,6 +212,26 @@ fn vecto_job_matches_the_vsum_rolling_and_air_energy() {
     assert_eq!(rows, 3);
 }
 
+/// Without --payload-kg a VECTO job runs at its group's reference payload: 9 866 kg for the
+/// generic Class 2 rigid + T1 (the vsum's reference row), within its 22 490 kg maximum.
+#[test]
+fn a_vecto_job_defaults_to_its_groups_reference_payload() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/vecto");
+    let r = json(&[
+        "evaluate",
+        "--vecto-job",
+        &format!("{dir}/class2-parity/Class2_RigidTruck_DECL.vecto"),
+        "--vecto-files",
+        &format!("{dir}/class2-parity.toml"),
+        "--step-m",
+        "50",
+        "--json",
+    ]);
+    let p = r["subject"]["payload_kg"].as_f64().unwrap();
+    assert!((p - 9_866.1765).abs() < 1e-3, "{p}");
+    assert!(r["subject"]["mass_kg"].as_f64().unwrap() < 22_490.0);
+}
+
 #[test]
 fn an_engineering_mode_job_is_refused_naming_the_key() {
     let dir = std::env::temp_dir().join(format!("tyreopt-vjob-{}", std::process::id()));

@@ -113,3 +113,16 @@ fn class2_longhaul_term_by_term() {
         assert!((r.vecto_fc_correction - 1.0).abs() < 1e-9);
     }
 }
+
+/// The group-2 reference payload from VECTO's declaration rules (truck `Payloads.csv` +
+/// 75 % of T1's) is the vsum's reference row's loading, and group 5's is the segment table's.
+#[test]
+fn reference_payloads_are_the_vsums() {
+    let d2 = vecto_job_declaration(&job()).unwrap();
+    assert!((d2.reference_payload_kg() - 9_866.1765).abs() < 1e-3);
+    let d5 = vecto_job_declaration(&data(
+        "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto",
+    ))
+    .unwrap();
+    assert_eq!(d5.reference_payload_kg(), 19_300.0);
+}

@@ -1182,6 +1182,20 @@ pub struct VectoDeclaration {
 }
 
 impl VectoDeclaration {
+    /// The group's LongHaul reference payload \[kg\]: group 5 the segment table's 19 300 kg;
+    /// group 2 the truck's (VECTO 3.x `Payloads.csv`: 1 900 + (m_max − 7 500)·10/17 kg for
+    /// 7.5–17 t) plus 75 % of the T1 trailer's (10 500 − 3 400 kg) — 9 866.18 kg for the generic
+    /// Class 2's 11 990 kg, the Class 2 vsum's reference row.
+    pub fn reference_payload_kg(&self) -> f64 {
+        if self.group == 2 {
+            1_900.0
+                + (self.truck_max_kg - 7_500.0) * 10.0 / 17.0
+                + 0.75 * (GROUP2_TRAILER_GROSS_KG - GROUP2_TRAILER_MASS_KG)
+        } else {
+            GROUP5_LONGHAUL_REFERENCE_PAYLOAD_KG
+        }
+    }
+
     /// `opts` with this group's declaration values: unchanged for group 5 (whose values are
     /// [`VectoVehicleOptions::group5_longhaul`]'s, the caller's to change); for group 2 the
     /// mass, shares, trailer tyres and auxiliaries of [`VectoVehicleOptions::group2_longhaul`],
