@@ -228,7 +228,7 @@ fn a_vecto_job_defaults_to_its_groups_reference_payload() {
         "--json",
     ]);
     let p = r["subject"]["payload_kg"].as_f64().unwrap();
-    assert!((p - 9_866.1765).abs() < 1e-3, "{p}");
+    assert!((p - 9_866.176_5).abs() < 1e-3, "{p}");
     assert!(r["subject"]["mass_kg"].as_f64().unwrap() < 22_490.0);
 }
 

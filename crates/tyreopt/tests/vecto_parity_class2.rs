@@ -119,7 +119,7 @@ fn class2_longhaul_term_by_term() {
 #[test]
 fn reference_payloads_are_the_vsums() {
     let d2 = vecto_job_declaration(&job()).unwrap();
-    assert!((d2.reference_payload_kg() - 9_866.1765).abs() < 1e-3);
+    assert!((d2.reference_payload_kg() - 9_866.176_5).abs() < 1e-3);
     let d5 = vecto_job_declaration(&data(
         "class5-tractor-4x2_vecto3.x/Class5_Tractor_DECL.vecto",
     ))
