@@ -121,6 +121,27 @@ const MAX_DEPTH: usize = 64;
 /// what `evaluate_many` spends with the GIL held per scenario, so it is kept lean: about 2.5x
 /// faster than `json.dumps` (whose float repr dominates), and a shared nested dict (in
 /// `nested`) is written once.
+/// The items of a list or tuple as a JSON array ([`write_json`] of each); `false` when one
+/// cannot be written.
+fn write_json_array<'py>(
+    items: impl Iterator<Item = Bound<'py, PyAny>>,
+    out: &mut Vec<u8>,
+    depth: usize,
+    nested: &mut Nested<'py>,
+) -> PyResult<bool> {
+    out.push(b'[');
+    for (i, it) in items.enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        if !write_json(&it, out, depth + 1, nested)? {
+            return Ok(false);
+        }
+    }
+    out.push(b']');
+    Ok(true)
+}
+
 fn write_json<'py>(
     v: &Bound<'py, PyAny>,
     out: &mut Vec<u8>,
@@ -183,27 +204,9 @@ fn write_value<'py>(
             return Ok(false);
         }
     } else if let Ok(l) = v.cast_exact::<PyList>() {
-        out.push(b'[');
-        for (i, it) in l.iter().enumerate() {
-            if i > 0 {
-                out.push(b',');
-            }
-            if !write_json(&it, out, depth + 1, nested)? {
-                return Ok(false);
-            }
-        }
-        out.push(b']');
+        return write_json_array(l.iter(), out, depth, nested);
     } else if let Ok(t) = v.cast_exact::<PyTuple>() {
-        out.push(b'[');
-        for (i, it) in t.iter().enumerate() {
-            if i > 0 {
-                out.push(b',');
-            }
-            if !write_json(&it, out, depth + 1, nested)? {
-                return Ok(false);
-            }
-        }
-        out.push(b']');
+        return write_json_array(t.iter(), out, depth, nested);
     } else if let Ok(d) = v.cast_exact::<PyDict>() {
         out.push(b'{');
         for (i, (k, it)) in d.iter().enumerate() {

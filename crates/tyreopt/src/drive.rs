@@ -877,17 +877,23 @@ fn simulate_general<R: Recorder>(
                             } else {
                                 gear // no shift decision while the clutch is open
                             };
-                            let f_full = 0.95 * full_load_wheel_force(dl, g, w_wheel, r_drive);
-                            cell = gap.cell(
-                                (dt, ds, v, m_eff),
-                                f_wheel,
-                                room_n.min((f_full - f_wheel).max(0.0)),
-                            );
+                            // the full-load cap and the no-load fuel only matter in or after
+                            // an interruption (most cells have neither)
+                            let gapped = gap.open_left_s > 0.0 || gap.deficit_j > 0.0;
+                            let room = if gapped {
+                                let f_full = 0.95 * full_load_wheel_force(dl, g, w_wheel, r_drive);
+                                room_n.min((f_full - f_wheel).max(0.0))
+                            } else {
+                                0.0
+                            };
+                            cell = gap.cell((dt, ds, v, m_eff), f_wheel, room);
                             let n_open = radps_to_rpm(w_wheel * dl.total_ratio[g]).max(idle);
-                            cell.open_fuel_g_per_s = eng.fuel_g_per_s(
-                                n_open,
-                                dl.aux_w / crate::units::rpm_to_radps(n_open),
-                            );
+                            if gapped {
+                                cell.open_fuel_g_per_s = eng.fuel_g_per_s(
+                                    n_open,
+                                    dl.aux_w / crate::units::rpm_to_radps(n_open),
+                                );
+                            }
                             if cell.open < 1.0 {
                                 dl.point_accel(g, w_wheel, cell.f_closed_n * r_drive, alpha_wheel)
                             } else {
