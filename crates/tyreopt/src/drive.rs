@@ -52,6 +52,7 @@
 //! [`Recorder`] is a generic parameter, a no-op unless a trace is asked for).
 
 use crate::mission::Cycle;
+use crate::mission::driver::CycleSums;
 use crate::truck::Powertrain;
 pub use crate::truck::driveline::{Driveline, EnginePoint, OptimalTable, TABLE_NP, TABLE_NW};
 use crate::truck::gearbox::{ShiftSpeeds, ShiftStrategy};
@@ -142,6 +143,11 @@ impl AxleSpeedTable {
             a[1] + t * (b[1] - a[1]),
             a[2] + t * (b[2] - a[2]),
         ]
+    }
+
+    /// The nodes: (RRC [-], K·wear factor [mm/J], surface-temperature rise \[K\]) per speed node.
+    pub fn nodes(&self) -> &[[f64; 3]] {
+        &self.nodes
     }
 
     /// Whether this table lies on the grid (nodes, 1 / spacing) `grid`, e.g. [`Cycle::speed_grid`].
@@ -295,6 +301,11 @@ pub struct WearSources {
 }
 
 impl WearSources {
+    /// The axle's wear: the four parts' sum \[mm\].
+    pub fn total_mm(&self) -> f64 {
+        self.traction_mm + self.braking_mm + self.toe_mm + self.lateral_mm
+    }
+
     /// Add one cell: total wear `w` \[mm/m\] of which `toe`, `lateral` \[mm/m\], over `ds` \[m\].
     #[inline(always)]
     fn add(&mut self, traction: bool, w: f64, toe: f64, lateral: f64, ds: f64) {
@@ -413,6 +424,12 @@ pub enum EngineMode {
 }
 
 /// Run the backward simulation of `cyc` for `veh` on fitment `fit`.
+///
+/// Where it can (fuel-optimal through the table, speed tables on the cycle's grid) it takes
+/// the fast path, whose sums are taken in another order than the general loop's (equal to
+/// rounding, ~1e-15 relative). The result does not depend on whether a trace is recorded:
+/// with an active recorder on the fast path's cases the general loop writes the trace and the
+/// fast path gives the result, so a report is the same to the last bit with and without one.
 pub fn simulate<R: Recorder>(
     cyc: &Cycle,
     veh: &Vehicle,
@@ -428,7 +445,6 @@ pub fn simulate<R: Recorder>(
         ShiftStrategy::Thesis | ShiftStrategy::VectoAmt => None,
     };
     if let Some(tab) = table
-        && !R::ACTIVE
         && fit.front.speed_terms.on_grid(cyc.speed_grid)
         && fit.rear.speed_terms.on_grid(cyc.speed_grid)
         && fit
@@ -436,6 +452,9 @@ pub fn simulate<R: Recorder>(
             .as_ref()
             .is_none_or(|t| t.speed_terms.on_grid(cyc.speed_grid))
     {
+        if R::ACTIVE {
+            simulate_general(cyc, veh, dl, table, amt, fit, rec);
+        }
         return simulate_quiet(cyc, veh, dl, tab, fit);
     }
     simulate_general(cyc, veh, dl, table, amt, fit, rec)
@@ -448,7 +467,7 @@ fn standstill(cyc: &Cycle, dl: &Driveline) -> DriveResult {
     let idle = eng.idle_speed_rpm;
     let w_idle = crate::units::rpm_to_radps(idle);
     let idle_fuel = eng.fuel_g_per_s(idle, dl.aux_w / w_idle);
-    let standstill_s: f64 = cyc.stop_s.iter().filter(|s| **s > 0.0).sum();
+    let standstill_s = cyc.standstill_s;
     DriveResult {
         standstill_s,
         fuel_g: idle_fuel * standstill_s,
@@ -459,8 +478,12 @@ fn standstill(cyc: &Cycle, dl: &Driveline) -> DriveResult {
 }
 
 /// The fast path of [`simulate`]: tabulated fuel-optimal choice, no trace, speed tables on the
-/// cycle's grid (so each cell's table position is precomputed). Bit for bit the same result as
-/// [`simulate_general`] (the same operations in the same order; tested).
+/// cycle's grid (so each cell's table position is precomputed). The same result as
+/// [`simulate_general`] to rounding (tested to 1e-12): the work terms linear in the cycle
+/// (air, grade, inertia, time, auxiliaries) come from the cycle's [`CycleSums`], and the
+/// tyres' speed-dependent sums (rolling work, mean RRC and temperature, toe and lateral wear)
+/// from dot products of their node tables with its per-node weights; per cell remain the
+/// forces, the longitudinal slip and wear, and the engine.
 fn simulate_quiet(
     cyc: &Cycle,
     veh: &Vehicle,
@@ -468,6 +491,7 @@ fn simulate_quiet(
     tab: &OptimalTable,
     fit: &Prepared,
 ) -> DriveResult {
+    let sums = &cyc.sums;
     let m = veh.mass_kg;
     let mg = m * G;
     let m_eff = fit.effective_mass_kg;
@@ -480,32 +504,28 @@ fn simulate_quiet(
     let share_r = 1.0 - share_f - share_t;
     let trailer = fit.trailer.as_ref();
     let inv_nt = trailer.map_or(0.0, |t| 1.0 / f64::from(t.n_tyres));
-    let (mut roll_trailer_j, mut rrc_trailer_x_m, mut wear_trailer_mm, mut temp_trailer_x_m) =
-        (0.0, 0.0, 0.0, 0.0);
-    let mut src_t = WearSources::default();
     let inv_nf = 1.0 / f64::from(fit.front.n_tyres);
     let inv_nr = 1.0 / f64::from(fit.rear.n_tyres);
     let (wear_f, wear_r) = (&fit.front.wear, &fit.rear.wear);
     let (st_f, st_r) = (&fit.front.speed_terms, &fit.rear.speed_terms);
+    // a cycle without a trailer reads the front's table in its slot (its loads are 0)
+    let st_t = trailer.map_or(st_f, |t| &t.speed_terms);
+    let wear_t = trailer.map_or(wear_f, |t| &t.wear);
     let aux_w = dl.aux_w;
-    let mut out = standstill(cyc, dl);
-    let mut fuel_g = out.fuel_g;
-    let mut aux_j = out.aux_j;
-    let mut engine_positive_j = out.engine_positive_j;
 
     let n = cyc.len();
     let (v_mean, dt_s, ds_m) = (&cyc.v_mean_mps[..n], &cyc.dt_s[..n], &cyc.ds_m[..n]);
     let (sin_a, cos_a, v2) = (&cyc.sin_a[..n], &cyc.cos_a[..n], &cyc.v2_mean[..n]);
-    let (acc, curv) = (&cyc.accel_mps2[..n], &cyc.curvature_per_m[..n]);
+    let acc = &cyc.accel_mps2[..n];
     let (node, frac) = (&cyc.speed_node[..n], &cyc.speed_frac[..n]);
-    let (mut roll_front_j, mut roll_rear_j, mut air_j, mut grade_j, mut inertia_j) =
-        (0.0, 0.0, 0.0, 0.0, 0.0);
-    let (mut rrc_front_x_m, mut rrc_rear_x_m) = (0.0, 0.0);
-    let (mut wear_front_mm, mut wear_rear_mm, mut temp_front_x_m, mut temp_rear_x_m) =
+    // longitudinal wear [mm] by axle (front, rear, trailer): traction, braking
+    let mut long_trac = [0.0f64; 3];
+    let mut long_brake = [0.0f64; 3];
+    let mut tyre_slip_j = 0.0;
+    let (mut e_eng_j, mut e_wheel_j, mut brake_j) = (0.0, 0.0, 0.0);
+    let (mut engine_positive_j, mut engine_drag_j, mut retarder_j, mut aux_motored_j) =
         (0.0, 0.0, 0.0, 0.0);
-    let (mut driveline_loss_j, mut tyre_slip_j, mut brake_j, mut drive_time_s) =
-        (0.0, 0.0, 0.0, 0.0);
-    let (mut src_f, mut src_r) = (WearSources::default(), WearSources::default());
+    let mut fuel_g = 0.0;
     let mut gear = 0usize;
     let mut gear_shifts = 0u32;
     let mut max_frac = 0.0f64;
@@ -513,16 +533,14 @@ fn simulate_quiet(
     // Two passes per block of cells: the vehicle and tyre side, then the engine side. Each
     // cell's chain (forces → slip → wheel speed → engine table) is long, and a block of
     // independent short iterations lets the processor overlap cells; every accumulator still
-    // adds its cells in order, so the sums are the same.
+    // adds its cells in order.
     const BLOCK: usize = 64;
     let mut w_buf = [0.0f64; BLOCK];
     let mut t_buf = [0.0f64; BLOCK];
-    let mut e_buf = [0.0f64; BLOCK];
     let (mut f_buf, mut p_buf, mut fr_buf) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
     let mut b_buf = [0.0f64; BLOCK];
-    let (mut engine_drag_j, mut retarder_j, mut aux_motored_j) = (0.0, 0.0, 0.0);
-    let has_retarder = dl.has_retarder();
     let mut g_buf = [0usize; BLOCK];
+    let has_retarder = dl.has_retarder();
     let mut start = 0;
     while start < n {
         let len = BLOCK.min(n - start);
@@ -530,66 +548,42 @@ fn simulate_quiet(
         for (j, i) in cells.clone().enumerate() {
             let v = v_mean[i];
             let ds = ds_m[i];
-            let (sa, ca) = (sin_a[i], cos_a[i]);
+            let ca = cos_a[i];
             let (k, t) = (node[i] as usize, frac[i]);
-            let [rrc_f, kf_f, rise_f] = st_f.at_node(k, t);
-            let [rrc_r, kf_r, rise_r] = st_r.at_node(k, t);
+            let [rrc_f, kf_f, _] = st_f.at_node(k, t);
+            let [rrc_r, kf_r, _] = st_r.at_node(k, t);
+            let [rrc_t, kf_t, _] = st_t.at_node(k, t);
             let f_roll_f = rrc_f * fzf * ca;
             let f_roll_r = rrc_r * fzr * ca;
-            let [rrc_t, kf_t, rise_t] = match trailer {
-                Some(tr) => tr.speed_terms.at_node(k, t),
-                None => [0.0; 3],
-            };
             let f_roll_t = rrc_t * fzt * ca;
-            let f_air = k_air * v2[i];
-            let f_grade = mg * sa;
-            let f_inert = m_eff * acc[i];
-            let f_wheel = f_roll_f + f_roll_r + f_roll_t + f_inert + f_air + f_grade;
+            let f_wheel =
+                f_roll_f + f_roll_r + f_roll_t + m_eff * acc[i] + k_air * v2[i] + mg * sin_a[i];
             // Ground shear per axle (see `simulate_general`); `-x + f·1` is exactly `f − x`
             // and `-x + f·0` is `-x`, so one expression serves traction and braking.
             let traction = f_wheel >= 0.0;
             let sf = if traction { 0.0 } else { share_f };
             let sr = if traction { 1.0 } else { share_r };
+            let st = if traction { 0.0 } else { share_t };
             let g_f = -f_roll_f + f_wheel * sf;
             let g_r = -f_roll_r + f_wheel * sr;
-            if let Some(tr) = trailer {
-                let st = if traction { 0.0 } else { share_t };
-                let g_t = -f_roll_t + f_wheel * st;
-                let (wt, tt) = tr
-                    .wear
-                    .wear_and_temperature(v, g_t * inv_nt, curv[i], kf_t, rise_t);
-                let (toe_t, lat_t) = tr.wear.lateral_energy_n(v, curv[i]);
-                src_t.add(traction, wt, kf_t * toe_t, kf_t * lat_t, ds);
-                roll_trailer_j += f_roll_t * ds;
-                rrc_trailer_x_m += rrc_t * ds;
-                wear_trailer_mm += wt * ds;
-                temp_trailer_x_m += tt * ds;
+            let g_t = -f_roll_t + f_wheel * st;
+            let l = [
+                kf_f * wear_f.longitudinal_energy_n(g_f * inv_nf) * ds,
+                kf_r * wear_r.longitudinal_energy_n(g_r * inv_nr) * ds,
+                kf_t * wear_t.longitudinal_energy_n(g_t * inv_nt) * ds,
+            ];
+            let on = if traction { 1.0 } else { 0.0 };
+            for a in 0..3 {
+                let lt = l[a] * on;
+                long_trac[a] += lt;
+                long_brake[a] += l[a] - lt;
             }
-            roll_front_j += f_roll_f * ds;
-            roll_rear_j += f_roll_r * ds;
-            air_j += f_air * ds;
-            grade_j += f_grade * ds;
-            inertia_j += f_inert * ds;
-            rrc_front_x_m += rrc_f * ds;
-            rrc_rear_x_m += rrc_r * ds;
-            let kappa = curv[i];
-            let (wf, tf) = wear_f.wear_and_temperature(v, g_f * inv_nf, kappa, kf_f, rise_f);
-            let (wr, tr) = wear_r.wear_and_temperature(v, g_r * inv_nr, kappa, kf_r, rise_r);
-            wear_front_mm += wf * ds;
-            wear_rear_mm += wr * ds;
-            let (toe_f, lat_f) = wear_f.lateral_energy_n(v, kappa);
-            let (toe_r, lat_r) = wear_r.lateral_energy_n(v, kappa);
-            src_f.add(traction, wf, kf_f * toe_f, kf_f * lat_f, ds);
-            src_r.add(traction, wr, kf_r * toe_r, kf_r * lat_r, ds);
-            temp_front_x_m += tf * ds;
-            temp_rear_x_m += tr * ds;
             let s_x = (g_r * inv_cx_r).clamp(-0.5, 0.5);
             let one_minus_s = 1.0 - s_x;
-            let dt = dt_s[i];
-            tyre_slip_j += g_r * v * dt * (s_x / one_minus_s);
+            tyre_slip_j += g_r * v * dt_s[i] * (s_x / one_minus_s);
             w_buf[j] = v / (r_drive * one_minus_s);
             t_buf[j] = f_wheel * r_drive;
-            e_buf[j] = f_wheel * ds;
+            e_wheel_j += f_wheel * ds;
         }
         // Engine table: independent lookups, kept apart from the accumulators so that many
         // are in flight at once.
@@ -611,7 +605,6 @@ fn simulate_quiet(
             (f_buf[j], p_buf[j], fr_buf[j], b_buf[j], g_buf[j]) = (f, p, fr, b, g);
         }
         for (j, i) in cells.enumerate() {
-            let e_wheel = e_buf[j];
             let g_prev = gear;
             let (fuel_rate, p_eng, fr) = (f_buf[j], p_buf[j], fr_buf[j]);
             gear = g_buf[j];
@@ -619,64 +612,116 @@ fn simulate_quiet(
             max_frac = if fr > max_frac { fr } else { max_frac };
             exceeded += u32::from(fr > 1.0 + 1e-9);
             let dt = dt_s[i];
-            let e_aux = aux_w * dt;
             let e_eng = p_eng * dt;
-            let e_brake = b_buf[j] * dt;
-            let e_ret = if has_retarder {
-                dl.retarder_w(gear, w_buf[j]) * dt
-            } else {
-                0.0
-            };
-            driveline_loss_j += e_eng - e_aux - e_wheel - e_brake - e_ret;
-            aux_j += e_aux;
-            brake_j += e_brake;
-            retarder_j += e_ret;
+            brake_j += b_buf[j] * dt;
+            if has_retarder {
+                retarder_j += dl.retarder_w(gear, w_buf[j]) * dt;
+            }
+            e_eng_j += e_eng;
             let pos = e_eng > 0.0;
             engine_positive_j += if pos { e_eng } else { 0.0 };
             engine_drag_j += if pos { 0.0 } else { -e_eng };
-            aux_motored_j += if pos { 0.0 } else { e_aux };
+            aux_motored_j += if pos { 0.0 } else { aux_w * dt };
             fuel_g += fuel_rate * dt;
-            drive_time_s += dt;
         }
         start += len;
     }
-    out.roll_front_j = roll_front_j;
-    out.roll_rear_j = roll_rear_j;
-    out.roll_trailer_j = roll_trailer_j;
-    out.rrc_trailer_x_m = rrc_trailer_x_m;
-    out.wear_trailer_mm = wear_trailer_mm;
-    out.wear_trailer_sources = src_t;
-    out.temp_trailer_x_m = temp_trailer_x_m;
-    out.air_j = air_j;
-    out.grade_j = grade_j;
-    out.inertia_j = inertia_j;
+    let mut out = standstill(cyc, dl);
+    let aux_moving_j = aux_w * sums.dt_s;
+    let fr = axle_node_sums(&fit.front, fzf, sums);
+    let rr = axle_node_sums(&fit.rear, fzr, sums);
+    out.roll_front_j = fr.roll_j;
+    out.roll_rear_j = rr.roll_j;
+    out.rrc_front_x_m = fr.rrc_x_m;
+    out.rrc_rear_x_m = rr.rrc_x_m;
+    out.temp_front_x_m = fr.temp_x_m;
+    out.temp_rear_x_m = rr.temp_x_m;
+    out.wear_front_sources = fr.sources(long_trac[0], long_brake[0]);
+    out.wear_rear_sources = rr.sources(long_trac[1], long_brake[1]);
+    out.wear_front_mm = out.wear_front_sources.total_mm();
+    out.wear_rear_mm = out.wear_rear_sources.total_mm();
+    if let Some(t) = trailer {
+        let tr = axle_node_sums(t, fzt, sums);
+        out.roll_trailer_j = tr.roll_j;
+        out.rrc_trailer_x_m = tr.rrc_x_m;
+        out.temp_trailer_x_m = tr.temp_x_m;
+        out.wear_trailer_sources = tr.sources(long_trac[2], long_brake[2]);
+        out.wear_trailer_mm = out.wear_trailer_sources.total_mm();
+    }
+    out.air_j = k_air * sums.v2_ds;
+    out.grade_j = mg * sums.sin_ds;
+    out.inertia_j = m_eff * sums.acc_ds;
     out.brake_j = brake_j;
     out.engine_drag_j = engine_drag_j;
     out.aux_motored_j = aux_motored_j;
     out.retarder_j = retarder_j;
-    out.driveline_loss_j = driveline_loss_j;
+    out.driveline_loss_j = e_eng_j - aux_moving_j - e_wheel_j - brake_j - retarder_j;
     out.tyre_slip_j = tyre_slip_j;
-    out.aux_j = aux_j;
-    out.engine_positive_j = engine_positive_j;
-    out.fuel_g = fuel_g;
-    out.drive_time_s = drive_time_s;
+    out.aux_j += aux_moving_j;
+    out.engine_positive_j += engine_positive_j;
+    out.fuel_g += fuel_g;
+    out.drive_time_s = sums.dt_s;
     out.distance_m = cyc.distance_m;
-    out.rrc_front_x_m = rrc_front_x_m;
-    out.rrc_rear_x_m = rrc_rear_x_m;
     out.full_load_exceeded_steps = exceeded;
     out.max_torque_fraction = max_frac;
     out.gear_shifts = gear_shifts;
-    out.wear_front_mm = wear_front_mm;
-    out.wear_rear_mm = wear_rear_mm;
-    out.wear_front_sources = src_f;
-    out.wear_rear_sources = src_r;
-    out.temp_front_x_m = temp_front_x_m;
-    out.temp_rear_x_m = temp_rear_x_m;
     out
 }
 
-/// [`simulate`] for every case (traces, direct choice, the thesis schedule, VECTO's AMT).
-fn simulate_general<R: Recorder>(
+/// One axle's sums over a drive from its speed-node table and the cycle's per-node weights
+/// (see [`CycleSums`]).
+struct AxleNodeSums {
+    /// Rolling work \[J\].
+    roll_j: f64,
+    /// Distance-weighted RRC \[m\].
+    rrc_x_m: f64,
+    /// Distance-weighted surface temperature [°C·m].
+    temp_x_m: f64,
+    /// Toe wear \[mm\].
+    toe_mm: f64,
+    /// Lateral (curve and scrub) wear \[mm\].
+    lateral_mm: f64,
+}
+
+impl AxleNodeSums {
+    /// The wear sources with the loop's longitudinal wear \[mm\].
+    fn sources(&self, traction_mm: f64, braking_mm: f64) -> WearSources {
+        WearSources {
+            traction_mm,
+            braking_mm,
+            toe_mm: self.toe_mm,
+            lateral_mm: self.lateral_mm,
+        }
+    }
+}
+
+/// [`AxleNodeSums`] of an axle with static load `fz_n` \[N\].
+fn axle_node_sums(a: &AxleTyres, fz_n: f64, s: &CycleSums) -> AxleNodeSums {
+    let (mut r_cos, mut r_ds, mut rise_ds, mut kf_ds, mut kf_v4k2, mut kf_k2) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for (k, &[rrc, kf, rise]) in a.speed_terms.nodes().iter().enumerate() {
+        let ds = s.node_ds_m[k];
+        r_cos += rrc * s.node_ds_cos_m[k];
+        r_ds += rrc * ds;
+        rise_ds += rise * ds;
+        kf_ds += kf * ds;
+        kf_v4k2 += kf * s.node_v4k2_ds[k];
+        kf_k2 += kf * s.node_k2_ds[k];
+    }
+    let (toe, a_curve, b_scrub) = a.wear.lateral_energy_coefficients();
+    AxleNodeSums {
+        roll_j: fz_n * r_cos,
+        rrc_x_m: r_ds,
+        temp_x_m: a.wear.ambient_c() * s.ds_m + rise_ds,
+        toe_mm: toe * kf_ds,
+        lateral_mm: a_curve * kf_v4k2 + b_scrub * kf_k2,
+    }
+}
+
+/// The general loop, for every case (traces, direct choice, the thesis schedule, VECTO's
+/// AMT): each cell's terms summed cell by cell. [`simulate`] calls it where its fast path does
+/// not apply; public as the fast path's reference.
+pub fn simulate_general<R: Recorder>(
     cyc: &Cycle,
     veh: &Vehicle,
     dl: &Driveline,
@@ -1159,10 +1204,76 @@ mod tests {
     use super::*;
     use crate::scenario::{Scenario, default_missions, default_tyres};
 
-    /// The fast path must reproduce the general loop bit for bit, on every default mission, for
-    /// each default tyre, a mixed fitment, a constant speed and a doubled road height.
+    /// Every number of two runs equal to 1e-12 relative, counters exactly. Near zero the energies
+    /// (the first 14 numbers; the inertia work of a closed cycle is a sum of ±1e8 J cancelling
+    /// to ~1e-8 J) may differ by 1e-6 J, the rest by 1e-15.
+    fn assert_close(a: &DriveResult, b: &DriveResult, what: &str) {
+        let close = |k: usize, x: f64, y: f64| {
+            let floor = if k < 14 { 1e-6 } else { 1e-15 };
+            (x - y).abs() <= 1e-12 * x.abs().max(y.abs()) + floor
+        };
+        let src = |s: &WearSources| [s.traction_mm, s.braking_mm, s.toe_mm, s.lateral_mm];
+        let nums = |d: &DriveResult| {
+            let mut v = vec![
+                d.roll_front_j,
+                d.roll_rear_j,
+                d.roll_trailer_j,
+                d.air_j,
+                d.grade_j,
+                d.inertia_j,
+                d.brake_j,
+                d.engine_drag_j,
+                d.aux_motored_j,
+                d.retarder_j,
+                d.driveline_loss_j,
+                d.tyre_slip_j,
+                d.aux_j,
+                d.engine_positive_j,
+                d.fuel_g,
+                d.drive_time_s,
+                d.standstill_s,
+                d.distance_m,
+                d.rrc_front_x_m,
+                d.rrc_rear_x_m,
+                d.rrc_trailer_x_m,
+                d.max_torque_fraction,
+                d.clutch_open_s,
+                d.interruption_delay_s,
+                d.wear_front_mm,
+                d.wear_rear_mm,
+                d.wear_trailer_mm,
+                d.temp_front_x_m,
+                d.temp_rear_x_m,
+                d.temp_trailer_x_m,
+            ];
+            for s in [
+                &d.wear_front_sources,
+                &d.wear_rear_sources,
+                &d.wear_trailer_sources,
+            ] {
+                v.extend(src(s));
+            }
+            v
+        };
+        for (k, (x, y)) in nums(a).into_iter().zip(nums(b)).enumerate() {
+            assert!(close(k, x, y), "{what}: number {k}: {x} vs {y}");
+        }
+        let counts = |d: &DriveResult| {
+            (
+                d.full_load_exceeded_steps,
+                d.gear_shifts,
+                d.interrupts_traction,
+                d.clutch_openings,
+            )
+        };
+        assert_eq!(counts(a), counts(b), "{what}");
+    }
+
+    /// The fast path must reproduce the general loop (to rounding: it sums in another order),
+    /// on every default mission, for each default tyre, a mixed fitment, a constant speed, a
+    /// doubled road height and two tractor-semitrailers.
     #[test]
-    fn quiet_fast_path_equals_the_general_loop_bit_for_bit() {
+    fn quiet_fast_path_equals_the_general_loop() {
         let base = Scenario::default_scenario().unwrap();
         let tyres = default_tyres().unwrap();
         let mut cases = Vec::new();
@@ -1183,6 +1294,13 @@ mod tests {
         let mut hilly = base.clone();
         hilly.mission.road_height_scale = 2.0;
         cases.push(hilly);
+        // a semitrailer's axle group in the loop's third slot, and a tag axle sharing it
+        for v in ["tractor-semitrailer-40t", "tractor-6x2-tag-semitrailer"] {
+            let mut t = base.clone();
+            t.truck = crate::scenario::embedded_vehicle(v).unwrap();
+            t.mission.payload_kg = 19_300.0;
+            cases.push(t);
+        }
         for s in &cases {
             let i = s.load().unwrap();
             let c = i.compile().unwrap();
@@ -1191,10 +1309,17 @@ mod tests {
             let dl = &c.tables().driveline;
             let table = c.tables().optimal.as_ref();
             assert!(table.is_some());
-            assert!(prep.front.speed_terms.on_grid(c.cycle().speed_grid));
+            let grid = c.cycle().speed_grid;
+            assert!(prep.front.speed_terms.on_grid(grid));
+            assert!(prep.rear.speed_terms.on_grid(grid));
+            assert!(
+                prep.trailer
+                    .as_ref()
+                    .is_none_or(|t| t.speed_terms.on_grid(grid))
+            );
             let fast = simulate(c.cycle(), c.vehicle(), dl, table, None, prep, &mut ());
             let general = simulate_general(c.cycle(), c.vehicle(), dl, table, None, prep, &mut ());
-            assert_eq!(fast, general, "{}", s.mission.name);
+            assert_close(&fast, &general, &s.mission.name);
         }
     }
 }

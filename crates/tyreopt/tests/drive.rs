@@ -357,6 +357,46 @@ fn merging_cruise_cells_moves_fuel_and_wear_by_less_than_0_2_percent() {
 }
 
 #[test]
+fn default_grid_stays_within_0_3_percent_of_a_1_m_grid() {
+    // Issue 9's accuracy bound: the default 10 m grid with cruise runs merged up to 500 m
+    // (while the grade stays in a ±0.3 % band) against 1 m cells and no merging.
+    for road in ["embedded:longhaul", "embedded:regional"] {
+        let mut s = base();
+        s.mission.road = road.into();
+        let (c, coarse, _) = run(&s);
+        s.mission.driver.step_m = 1.0;
+        s.mission.driver.max_merged_step_m = 0.0;
+        let (c1, fine, _) = run(&s);
+        assert!(c1.cycle().len() > 40 * c.cycle().len(), "{road}");
+        let d = rel(coarse.fuel.l_per_100km, fine.fuel.l_per_100km);
+        assert!(
+            d < 0.003,
+            "{road}: {} vs {} L/100 km on 1 m cells",
+            coarse.fuel.l_per_100km,
+            fine.fuel.l_per_100km
+        );
+        assert!(rel(coarse.cost.total_per_100km, fine.cost.total_per_100km) < 0.003);
+    }
+}
+
+#[test]
+fn merging_stops_at_the_grade_band() {
+    // With no band (100 %), runs merge up to the length limit regardless of grade, so there
+    // are fewer cells; with a zero band only cells of identical sin α merge.
+    let mut s = base();
+    let (c, _, _) = run(&s);
+    s.mission.driver.merge_grade_band_pct = 100.0;
+    let (c_wide, _, _) = run(&s);
+    s.mission.driver.merge_grade_band_pct = 0.0;
+    let (c_zero, _, _) = run(&s);
+    assert!(c_wide.cycle().len() < c.cycle().len());
+    assert!(c.cycle().len() < c_zero.cycle().len());
+    for cyc in [c.cycle(), c_wide.cycle(), c_zero.cycle()] {
+        assert!(cyc.ds_m.iter().all(|d| *d <= 500.0 + 1e-6));
+    }
+}
+
+#[test]
 fn default_tyres_differ_in_fuel_through_their_rrc() {
     // Same truck, mission and speed trace: fuel orders like the tyres' mean RRC, and the energy
     // difference is (to first order) the rolling-resistance work difference.

@@ -209,7 +209,8 @@ fn engine_mode_switch_keeps_fuel_within_0_3_percent() {
         // the same trace: only the engine's operating point differs
         assert_eq!(tab.distance_km, dir.distance_km);
         assert_eq!(tab.duration_s, dir.duration_s);
-        assert_eq!(tab.energy_kwh.air, dir.energy_kwh.air);
+        // (the fast path takes it from the cycle's sums, the direct loop cell by cell)
+        assert!(rel(tab.energy_kwh.air, dir.energy_kwh.air) < 1e-12);
         let e = &dir.energy_kwh;
         assert!(rel(e.engine_positive, e.demand_sum()) < 1e-6);
     }

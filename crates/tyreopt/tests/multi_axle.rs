@@ -137,9 +137,9 @@ fn fast_loop_equals_general_loop_with_a_semitrailer() {
     let dl = &c.tables().driveline;
     let table = c.tables().optimal.as_ref();
     let fast = simulate(c.cycle(), c.vehicle(), dl, table, None, p.drive(), &mut ());
-    // a recorder forces the general loop; the result must be the same bit for bit
+    // the general loop sums cell by cell, the fast path per speed node: equal to rounding
     let mut steps = Vec::new();
-    let general = simulate(
+    let general = tyreopt::drive::simulate_general(
         c.cycle(),
         c.vehicle(),
         dl,
@@ -148,7 +148,41 @@ fn fast_loop_equals_general_loop_with_a_semitrailer() {
         p.drive(),
         &mut steps,
     );
-    assert_eq!(fast, general);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-6;
+    for (a, b) in [
+        (fast.fuel_g, general.fuel_g),
+        (fast.roll_trailer_j, general.roll_trailer_j),
+        (fast.roll_rear_j, general.roll_rear_j),
+        (fast.brake_j, general.brake_j),
+        (fast.driveline_loss_j, general.driveline_loss_j),
+        (fast.engine_positive_j, general.engine_positive_j),
+        (fast.inertia_j, general.inertia_j),
+        (fast.rrc_trailer_x_m, general.rrc_trailer_x_m),
+        (fast.temp_trailer_x_m, general.temp_trailer_x_m),
+    ] {
+        assert!(close(a, b), "{a} vs {b}");
+    }
+    for (a, b) in [
+        (fast.wear_trailer_mm, general.wear_trailer_mm),
+        (fast.wear_front_mm, general.wear_front_mm),
+        (fast.wear_rear_mm, general.wear_rear_mm),
+    ] {
+        assert!((a - b).abs() <= 1e-12 * a.abs().max(b.abs()), "{a} vs {b}");
+    }
+    assert_eq!(fast.gear_shifts, general.gear_shifts);
+    // and a recorded run gives the unrecorded result to the last bit
+    let mut steps2 = Vec::new();
+    let recorded = simulate(
+        c.cycle(),
+        c.vehicle(),
+        dl,
+        table,
+        None,
+        p.drive(),
+        &mut steps2,
+    );
+    assert_eq!(recorded, fast);
+    assert_eq!(steps2, steps);
     // and the direct gear choice agrees within the table's interpolation
     let d = c.clone().with_engine_mode(EngineMode::Direct);
     let rd = d.evaluate(&i.fitment).unwrap();

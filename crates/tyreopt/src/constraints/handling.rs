@@ -119,6 +119,12 @@ pub struct HandlingResult {
 /// Understeer gradient and band check (formulas in the module docs). Invalid parameters →
 /// [`Error::Invalid`].
 pub fn handling(p: &HandlingParams) -> Result<HandlingResult> {
+    validate(p)?;
+    Ok(handling_unchecked(p))
+}
+
+/// The checks of [`handling`]'s parameters.
+fn validate(p: &HandlingParams) -> Result<()> {
     check_positive("handling.mass_kg", p.mass_kg)?;
     check_positive("handling.wheelbase_m", p.wheelbase_m)?;
     if !(p.cog_x_from_front_m.is_finite()
@@ -153,13 +159,6 @@ pub fn handling(p: &HandlingParams) -> Result<HandlingResult> {
             ),
         ));
     }
-    let l = p.wheelbase_m;
-    let a = p.cog_x_from_front_m;
-    let b = l - a;
-    let cf = p.front_axle_cornering_stiffness_n_per_rad;
-    let cr = p.rear_axle_cornering_stiffness_n_per_rad;
-    let k_us_rad_per_n = (cr * b - cf * a) / (cf * cr * l);
-    let tyres_rad_per_mps2 = k_us_rad_per_n * p.mass_kg;
     let c = &p.compliance;
     for (f, v) in [
         (
@@ -181,6 +180,24 @@ pub fn handling(p: &HandlingParams) -> Result<HandlingResult> {
             "must be a finite number",
         ));
     }
+    Ok(())
+}
+
+/// [`handling`] for parameters assembled from validated specs (the evaluation path): no
+/// validation.
+pub(crate) fn handling_unchecked(p: &HandlingParams) -> HandlingResult {
+    let HandlingBand {
+        min_deg_per_g,
+        max_deg_per_g,
+    } = p.band;
+    let l = p.wheelbase_m;
+    let a = p.cog_x_from_front_m;
+    let b = l - a;
+    let cf = p.front_axle_cornering_stiffness_n_per_rad;
+    let cr = p.rear_axle_cornering_stiffness_n_per_rad;
+    let k_us_rad_per_n = (cr * b - cf * a) / (cf * cr * l);
+    let tyres_rad_per_mps2 = k_us_rad_per_n * p.mass_kg;
+    let c = &p.compliance;
     let steering = if c.steering_stiffness_nm_per_rad > 0.0 {
         c.front_axle_mass_kg * c.steer_trail_m / c.steering_stiffness_nm_per_rad
     } else {
@@ -190,7 +207,7 @@ pub fn handling(p: &HandlingParams) -> Result<HandlingResult> {
     let compliance_rad_per_mps2 = steering + aligning + (c.roll_steer_deg_per_g.to_radians() / G);
     let k_us_rad_per_mps2 = tyres_rad_per_mps2 + compliance_rad_per_mps2;
     let k_us_deg_per_g = (k_us_rad_per_mps2 * G).to_degrees();
-    Ok(HandlingResult {
+    HandlingResult {
         k_us_rad_per_n,
         k_us_rad_per_mps2,
         k_us_deg_per_g,
@@ -199,7 +216,7 @@ pub fn handling(p: &HandlingParams) -> Result<HandlingResult> {
         min_deg_per_g,
         max_deg_per_g,
         ok: (min_deg_per_g..=max_deg_per_g).contains(&k_us_deg_per_g),
-    })
+    }
 }
 
 #[cfg(test)]

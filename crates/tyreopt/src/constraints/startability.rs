@@ -347,6 +347,13 @@ impl StartabilityParams {
 /// parameters → [`Error::Invalid`].
 pub fn startability(p: &StartabilityParams) -> Result<StartabilityResult> {
     p.validate()?;
+    startability_unchecked(p)
+}
+
+/// [`startability`] for parameters assembled from validated specs (the evaluation path, where
+/// the checks would run on every evaluation with the same outcome): no validation, only the
+/// numerical errors.
+pub(crate) fn startability_unchecked(p: &StartabilityParams) -> Result<StartabilityResult> {
     let mut alpha_hi = MAX_SEARCH_ANGLE_DEG.to_radians();
     if p.load_transfer && p.cog_height_m > 0.0 && p.semitrailer.is_none() {
         // Front axle lifts where b·cos α = h·sin α; stay just below.

@@ -72,6 +72,10 @@ pub struct DriverSettings {
     /// Longest cell \[m\] a run of constant-speed cruise cells is merged into (altitude change and
     /// mean square curvature kept exactly); `step_m` or less disables merging.
     pub max_merged_step_m: f64,
+    /// Grade band [%] a merged cruise run stays within: a run ends where the grade differs
+    /// from its first cell's by more (so a merged cell never averages a climb with a descent,
+    /// where fuel is far from linear in the force).
+    pub merge_grade_band_pct: f64,
     /// The driver: `simple` (default) or `vecto`.
     pub model: DriverModel,
     /// Overspeed on descents \[km/h\] the `vecto` driver allows above targets over 50 km/h
@@ -87,7 +91,8 @@ impl Default for DriverSettings {
             acceleration_limits: "embedded:vecto-truck".into(),
             traction_margin_pct: 10.0,
             reference_rrc: 0.0065,
-            max_merged_step_m: 50.0,
+            max_merged_step_m: 500.0,
+            merge_grade_band_pct: 0.3,
             model: DriverModel::Simple,
             overspeed_kmh: 0.0,
         }
@@ -98,6 +103,18 @@ impl DriverSettings {
     /// Validate the settings.
     pub fn validate(&self) -> Result<()> {
         check_range("mission.driver.step_m", self.step_m, 0.5, 200.0)?;
+        check_range(
+            "mission.driver.max_merged_step_m",
+            self.max_merged_step_m,
+            0.0,
+            5000.0,
+        )?;
+        check_range(
+            "mission.driver.merge_grade_band_pct",
+            self.merge_grade_band_pct,
+            0.0,
+            100.0,
+        )?;
         check_range(
             "mission.driver.traction_margin_pct",
             self.traction_margin_pct,
@@ -216,6 +233,36 @@ pub struct Cycle {
     pub speed_node: Vec<u32>,
     /// Per cell: the position of the mean speed within its speed-table interval [0, 1].
     pub speed_frac: Vec<f64>,
+    /// Sums over the cells that do not depend on the tyres (see [`CycleSums`]).
+    pub sums: CycleSums,
+}
+
+/// Sums over a drive's cells that do not depend on the tyres, taken once per compiled drive.
+/// The drive loop's fast path takes the work terms that are linear in them from these sums, and
+/// the tyres' speed-dependent terms (RRC, wear factor, temperature rise: linear interpolation
+/// on [`Cycle::speed_grid`]) as dot products of their node tables with the per-node weights:
+/// a cell at interval `k` and fraction `t` puts weight `1 − t` on node `k` and `t` on `k + 1`,
+/// so Σᵢ q(vᵢ)·wᵢ = Σₖ qₖ·Wₖ exactly.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CycleSums {
+    /// Σ ds \[m\]: the cells' length.
+    pub ds_m: f64,
+    /// Σ v̄²·ds [m³/s²] (air work = k_air · this).
+    pub v2_ds: f64,
+    /// Σ sin α·ds \[m\] (grade work = m·g · this).
+    pub sin_ds: f64,
+    /// Σ a·ds [m²/s²] (inertia work = m_eff · this).
+    pub acc_ds: f64,
+    /// Σ dt \[s\]: the moving time.
+    pub dt_s: f64,
+    /// Per speed node: Σ φ·ds \[m\] (φ the cell's interpolation weight on the node).
+    pub node_ds_m: Vec<f64>,
+    /// Per speed node: Σ φ·cos α·ds \[m\] (rolling work = F_z · Σₖ RRCₖ · this).
+    pub node_ds_cos_m: Vec<f64>,
+    /// Per speed node: Σ φ·v̄⁴·κ²·ds [m³/s⁴] (the curve-slip energy's sum).
+    pub node_v4k2_ds: Vec<f64>,
+    /// Per speed node: Σ φ·κ²·ds [1/m] (the scrub energy's sum).
+    pub node_k2_ds: Vec<f64>,
 }
 
 /// Interval index and fraction of `v_mps` on a uniform grid from 0 with `n` >= 2 nodes and
@@ -387,6 +434,7 @@ pub fn compile(
             limits,
             lateral_accel_rms_m_s2,
             settings.max_merged_step_m,
+            settings.merge_grade_band_pct,
         ));
     }
     // Node limits from cell targets: a node may not exceed either neighbouring cell's target.
@@ -465,14 +513,17 @@ pub fn compile(
         limits,
         lateral_accel_rms_m_s2,
         settings.max_merged_step_m,
+        settings.merge_grade_band_pct,
     ))
 }
 
 /// sin α and cos α [-] of a road whose grade is `g` = rise over run [-] (a tangent, as VECTO's
-/// and FASTSim's grades are): sin(atan g), cos(atan g).
+/// and FASTSim's grades are): sin(atan g) = g/√(1 + g²), cos(atan g) = 1/√(1 + g²) — the
+/// same values (to rounding) without the three transcendental calls per fine cell.
+#[inline]
 pub fn grade_sin_cos(g: f64) -> (f64, f64) {
-    let a = g.atan();
-    (a.sin(), a.cos())
+    let c = 1.0 / (1.0 + g * g).sqrt();
+    (g * c, c)
 }
 
 /// Below this speed \[m/s\] starting traction (first gear, clutch slip) applies.
@@ -604,6 +655,7 @@ fn assemble(
     limits: &AccelLimits,
     lateral_accel_rms_m_s2: f64,
     max_merged_step_m: f64,
+    merge_grade_band_pct: f64,
 ) -> Cycle {
     let FineGrid {
         name,
@@ -622,6 +674,8 @@ fn assemble(
     // up to `max_merged_step_m`: the grade and rolling work (Σ sin α·ds, Σ cos α·ds) and the
     // mean square curvature are kept exactly; fine cells stay wherever the speed changes.
     let max_cells = ((max_merged_step_m / ds).round() as usize).max(1);
+    // the band on sin α (the grades are small: sin α ≈ grade/100 to 1e-4 relative at 2 %)
+    let band = merge_grade_band_pct / 100.0;
     let mut nodes = vec![v_node[0]];
     let mut stops = vec![stop_s[0]];
     let (mut ds_c, mut sin_c, mut cos_c, mut curv_c, mut vt_c, mut coast_c) = (
@@ -643,6 +697,7 @@ fn assemble(
                 && cruise(j)
                 && v_node[j] == v_node[i]
                 && coast[j] == coast[i]
+                && (sin_a[j] - sin_a[i]).abs() <= band
             {
                 j += 1;
             }
@@ -702,6 +757,19 @@ fn assemble(
         })
         .unzip();
     let accel_limit_mps2 = v_mean.iter().map(|&v| limits.acc.at(v)).collect();
+    let sums = CycleSums::new(
+        n_grid,
+        &ds_c,
+        &v_mean,
+        &v2,
+        &acc,
+        &dt,
+        &sin_c,
+        &cos_c,
+        &curv_c,
+        &speed_node,
+        &speed_frac,
+    );
     Cycle {
         name,
         base_step_m: ds,
@@ -725,6 +793,53 @@ fn assemble(
         speed_grid: (n_grid, dv_inv),
         speed_node,
         speed_frac,
+        sums,
+    }
+}
+
+impl CycleSums {
+    /// Take the sums over the cells (all slices per cell; `speed_node`/`speed_frac` on a grid of
+    /// `n_grid` nodes).
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        n_grid: usize,
+        ds: &[f64],
+        v_mean: &[f64],
+        v2: &[f64],
+        acc: &[f64],
+        dt: &[f64],
+        sin_a: &[f64],
+        cos_a: &[f64],
+        curv: &[f64],
+        speed_node: &[u32],
+        speed_frac: &[f64],
+    ) -> Self {
+        let mut s = CycleSums {
+            node_ds_m: vec![0.0; n_grid],
+            node_ds_cos_m: vec![0.0; n_grid],
+            node_v4k2_ds: vec![0.0; n_grid],
+            node_k2_ds: vec![0.0; n_grid],
+            ..CycleSums::default()
+        };
+        for i in 0..ds.len() {
+            let d = ds[i];
+            s.ds_m += d;
+            s.v2_ds += v2[i] * d;
+            s.sin_ds += sin_a[i] * d;
+            s.acc_ds += acc[i] * d;
+            s.dt_s += dt[i];
+            let (k, t) = (speed_node[i] as usize, speed_frac[i]);
+            let (v, kappa) = (v_mean[i], curv[i]);
+            let k2 = kappa * kappa;
+            let v4k2 = v * v * v * v * k2;
+            for (node, w) in [(k, 1.0 - t), (k + 1, t)] {
+                s.node_ds_m[node] += w * d;
+                s.node_ds_cos_m[node] += w * d * cos_a[i];
+                s.node_v4k2_ds[node] += w * d * v4k2;
+                s.node_k2_ds[node] += w * d * k2;
+            }
+        }
+        s
     }
 }
 

@@ -4,8 +4,11 @@
 
 use super::prepare::{PreparedAxle, PreparedFitment};
 use super::ride_params::{cab_seat as cab_seat_params, front_axle, rear_axle};
+use crate::constraints::handling::handling_unchecked;
 use crate::constraints::limits::{AxleLimitParams, limits};
+use crate::constraints::ride::ride_comfort_histogram_unchecked;
 use crate::constraints::ride::{frame_share_mass_kg, half_truck_body};
+use crate::constraints::startability::startability_unchecked;
 use crate::constraints::*;
 use crate::error::Result;
 use crate::mission::RideSpeed;
@@ -65,12 +68,12 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
         semitrailer,
         driven_share: crate::truck::rear_group::driven_share(&group),
     };
-    let st = startability(&sp)?;
+    let st = startability_unchecked(&sp)?;
     let st_lifted = if t.has_liftable_axle() {
         let lifted = t.rear_group_lifted(true);
         let x: Vec<f64> = lifted.iter().map(|a| a.x_m).collect();
         let s: Vec<f64> = lifted.iter().map(|a| a.share).collect();
-        Some(startability(&StartabilityParams {
+        Some(startability_unchecked(&StartabilityParams {
             wheelbase_m: crate::truck::rear_group::load_centre_m(&x, &s),
             driven_share: crate::truck::rear_group::driven_share(&lifted),
             ..sp.clone()
@@ -81,7 +84,7 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
     let st_wet = if m.surface == crate::tyre::stiffness::Surface::Wet {
         st.clone()
     } else {
-        startability(&StartabilityParams {
+        startability_unchecked(&StartabilityParams {
             surface: crate::tyre::stiffness::Surface::Wet,
             ..sp
         })?
@@ -109,7 +112,7 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
     } else {
         (loads.mass_kg, loads.cog_x_m)
     };
-    let h = handling(&HandlingParams {
+    let h = handling_unchecked(&HandlingParams {
         mass_kg: h_mass,
         cog_x_from_front_m: h_cog,
         wheelbase_m: wheelbase_h,
@@ -126,7 +129,7 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
             min_deg_per_g: req.handling_min_deg_per_g,
             max_deg_per_g: req.handling_max_deg_per_g,
         },
-    })?;
+    });
 
     // Ride comfort: the tyres' vertical stiffness under the axle(s).
     let r = &t.ride;
@@ -179,9 +182,18 @@ pub(super) fn constraints(p: &PreparedFitment<'_>) -> Result<Constraints> {
     };
     let mean_v = c.mean_moving_speed_mps;
     let rd = match m.ride_speed {
-        RideSpeed::Mean => ride_comfort(&model, &road, mean_v, &c.ride_grid, &settings),
+        RideSpeed::Mean => ride_comfort_histogram_unchecked(
+            &model,
+            &road,
+            &[SpeedBin {
+                speed_mps: mean_v,
+                weight: 1.0,
+            }],
+            &c.ride_grid,
+            &settings,
+        ),
         RideSpeed::Histogram => {
-            ride_comfort_histogram(&model, &road, &c.speed_bins, &c.ride_grid, &settings)
+            ride_comfort_histogram_unchecked(&model, &road, &c.speed_bins, &c.ride_grid, &settings)
         }
     }
     .map_err(super::feasibility::ride_input_error)?;

@@ -423,6 +423,31 @@ impl WearModel {
         (k_factor_mm_per_j * energy_n, self.ambient_c + rise_k)
     }
 
+    /// The slip energy per metre \[N\] of a longitudinal force \[N\] alone, C_x·s_x² with
+    /// s_x = F_x/C_x (the longitudinal part of [`WearModel::wear_and_temperature`]'s energy).
+    #[inline(always)]
+    pub fn longitudinal_energy_n(&self, f_x_n: f64) -> f64 {
+        let s_x = f_x_n / self.c_x_n;
+        self.c_x_n * s_x * s_x
+    }
+
+    /// The lateral slip energy per metre as a polynomial in speed v \[m/s\] and curvature κ
+    /// \[1/m\]: (toe \[N\], a [N·s⁴/m²], b [N·m²]) with energy = toe + a·v⁴·κ² + b·κ² (the
+    /// sum of [`WearModel::lateral_energy_n`]'s parts), so sums over cells can be taken once.
+    pub fn lateral_energy_coefficients(&self) -> (f64, f64, f64) {
+        let c = self.c_alpha_n_per_rad;
+        (
+            c * self.toe_slip_sq,
+            c * self.curve_slip_per_v2k * self.curve_slip_per_v2k,
+            c * self.scrub_m2,
+        )
+    }
+
+    /// Ambient temperature \[°C\] (the surface temperature is this plus the rise).
+    pub fn ambient_c(&self) -> f64 {
+        self.ambient_c
+    }
+
     /// The lateral parts of the slip energy per metre \[N\] at a speed \[m/s\] and a road
     /// curvature \[1/m\]: (toe, curvature or lateral allowance); the longitudinal part is the rest.
     #[inline(always)]

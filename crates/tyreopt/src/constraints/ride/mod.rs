@@ -524,6 +524,20 @@ pub fn ride_comfort_histogram(
             "needs at least one speed with a positive weight",
         ));
     }
+    ride_comfort_histogram_unchecked(model, road, speeds, grid, settings)
+}
+
+/// [`ride_comfort_histogram`] for a road, a histogram and settings built from validated specs
+/// (the evaluation path): those are not checked again; the model's parameters still are, as
+/// it is built.
+pub(crate) fn ride_comfort_histogram_unchecked(
+    model: &RideModel,
+    road: &RoadRoughness,
+    speeds: &[SpeedBin],
+    grid: &RideGrid,
+    settings: &RideSettings,
+) -> Result<RideResult> {
+    let wsum: f64 = speeds.iter().map(|b| b.weight).sum();
     let lin = model.linear_model()?;
     let modes = lin.checked_modes()?;
     let refined;
