@@ -137,7 +137,8 @@ impl AxleSpeedTable {
     /// [`Cycle::speed_node`]); `i + 1` must be a node.
     #[inline]
     pub fn at_node(&self, i: usize, t: f64) -> [f64; 3] {
-        let (a, b) = (&self.nodes[i], &self.nodes[i + 1]);
+        let pair = &self.nodes[i..i + 2];
+        let (a, b) = (&pair[0], &pair[1]);
         [
             a[0] + t * (b[0] - a[0]),
             a[1] + t * (b[1] - a[1]),
@@ -491,6 +492,22 @@ fn simulate_quiet(
     tab: &OptimalTable,
     fit: &Prepared,
 ) -> DriveResult {
+    if fit.trailer.is_some() {
+        quiet_loop::<true>(cyc, veh, dl, tab, fit)
+    } else {
+        quiet_loop::<false>(cyc, veh, dl, tab, fit)
+    }
+}
+
+/// [`simulate_quiet`] with or without the third axle slot (a semitrailer's group, or a tag
+/// axle's), so a two-axle truck's cells skip it.
+fn quiet_loop<const TRAILER: bool>(
+    cyc: &Cycle,
+    veh: &Vehicle,
+    dl: &Driveline,
+    tab: &OptimalTable,
+    fit: &Prepared,
+) -> DriveResult {
     let sums = &cyc.sums;
     let m = veh.mass_kg;
     let mg = m * G;
@@ -503,14 +520,18 @@ fn simulate_quiet(
     let share_t = fzt / (fzf + fzr + fzt);
     let share_r = 1.0 - share_f - share_t;
     let trailer = fit.trailer.as_ref();
-    let inv_nt = trailer.map_or(0.0, |t| 1.0 / f64::from(t.n_tyres));
-    let inv_nf = 1.0 / f64::from(fit.front.n_tyres);
-    let inv_nr = 1.0 / f64::from(fit.rear.n_tyres);
-    let (wear_f, wear_r) = (&fit.front.wear, &fit.rear.wear);
     let (st_f, st_r) = (&fit.front.speed_terms, &fit.rear.speed_terms);
-    // a cycle without a trailer reads the front's table in its slot (its loads are 0)
+    // without a trailer its slot reads the front's table (never used)
     let st_t = trailer.map_or(st_f, |t| &t.speed_terms);
-    let wear_t = trailer.map_or(wear_f, |t| &t.wear);
+    // longitudinal wear per cell = K·factor · c·F_axle²·ds with c = 1/(n²·C_x) (a tyre's
+    // C_x·s_x², s_x = F_axle/(n·C_x))
+    let c_long = |a: &AxleTyres| {
+        let inv_n = 1.0 / f64::from(a.n_tyres);
+        a.wear.longitudinal_energy_n(inv_n)
+    };
+    let (cl_f, cl_r) = (c_long(&fit.front), c_long(&fit.rear));
+    let cl_t = trailer.map_or(0.0, c_long);
+    let inv_r_drive = 1.0 / r_drive;
     let aux_w = dl.aux_w;
 
     let n = cyc.len();
@@ -545,43 +566,62 @@ fn simulate_quiet(
     while start < n {
         let len = BLOCK.min(n - start);
         let cells = start..start + len;
-        for (j, i) in cells.clone().enumerate() {
-            let v = v_mean[i];
-            let ds = ds_m[i];
-            let ca = cos_a[i];
-            let (k, t) = (node[i] as usize, frac[i]);
+        // the block's cells as slices of its length: one bounds check per array and block
+        let (v_b, ds_b, ca_b) = (
+            &v_mean[cells.clone()],
+            &ds_m[cells.clone()],
+            &cos_a[cells.clone()],
+        );
+        let (sa_b, v2_b, acc_b) = (
+            &sin_a[cells.clone()],
+            &v2[cells.clone()],
+            &acc[cells.clone()],
+        );
+        let (dt_b, node_b, frac_b) = (&dt_s[cells.clone()], &node[cells.clone()], &frac[cells]);
+        let (w_buf, t_buf) = (&mut w_buf[..len], &mut t_buf[..len]);
+        for j in 0..len {
+            let v = v_b[j];
+            let ds = ds_b[j];
+            let ca = ca_b[j];
+            let (k, t) = (node_b[j] as usize, frac_b[j]);
             let [rrc_f, kf_f, _] = st_f.at_node(k, t);
             let [rrc_r, kf_r, _] = st_r.at_node(k, t);
-            let [rrc_t, kf_t, _] = st_t.at_node(k, t);
             let f_roll_f = rrc_f * fzf * ca;
             let f_roll_r = rrc_r * fzr * ca;
+            let (rrc_t, kf_t) = if TRAILER {
+                let [r, kf, _] = st_t.at_node(k, t);
+                (r, kf)
+            } else {
+                (0.0, 0.0)
+            };
             let f_roll_t = rrc_t * fzt * ca;
             let f_wheel =
-                f_roll_f + f_roll_r + f_roll_t + m_eff * acc[i] + k_air * v2[i] + mg * sin_a[i];
+                f_roll_f + f_roll_r + f_roll_t + m_eff * acc_b[j] + k_air * v2_b[j] + mg * sa_b[j];
             // Ground shear per axle (see `simulate_general`); `-x + f·1` is exactly `f − x`
             // and `-x + f·0` is `-x`, so one expression serves traction and braking.
             let traction = f_wheel >= 0.0;
             let sf = if traction { 0.0 } else { share_f };
             let sr = if traction { 1.0 } else { share_r };
-            let st = if traction { 0.0 } else { share_t };
             let g_f = -f_roll_f + f_wheel * sf;
             let g_r = -f_roll_r + f_wheel * sr;
-            let g_t = -f_roll_t + f_wheel * st;
-            let l = [
-                kf_f * wear_f.longitudinal_energy_n(g_f * inv_nf) * ds,
-                kf_r * wear_r.longitudinal_energy_n(g_r * inv_nr) * ds,
-                kf_t * wear_t.longitudinal_energy_n(g_t * inv_nt) * ds,
-            ];
             let on = if traction { 1.0 } else { 0.0 };
-            for a in 0..3 {
-                let lt = l[a] * on;
-                long_trac[a] += lt;
-                long_brake[a] += l[a] - lt;
+            let l_f = kf_f * cl_f * g_f * g_f * ds;
+            let l_r = kf_r * cl_r * g_r * g_r * ds;
+            long_trac[0] += l_f * on;
+            long_brake[0] += l_f - l_f * on;
+            long_trac[1] += l_r * on;
+            long_brake[1] += l_r - l_r * on;
+            if TRAILER {
+                let st = if traction { 0.0 } else { share_t };
+                let g_t = -f_roll_t + f_wheel * st;
+                let l_t = kf_t * cl_t * g_t * g_t * ds;
+                long_trac[2] += l_t * on;
+                long_brake[2] += l_t - l_t * on;
             }
             let s_x = (g_r * inv_cx_r).clamp(-0.5, 0.5);
-            let one_minus_s = 1.0 - s_x;
-            tyre_slip_j += g_r * v * dt_s[i] * (s_x / one_minus_s);
-            w_buf[j] = v / (r_drive * one_minus_s);
+            let inv_oms = 1.0 / (1.0 - s_x);
+            tyre_slip_j += g_r * v * dt_b[j] * s_x * inv_oms;
+            w_buf[j] = v * inv_oms * inv_r_drive;
             t_buf[j] = f_wheel * r_drive;
             e_wheel_j += f_wheel * ds;
         }
@@ -604,14 +644,14 @@ fn simulate_quiet(
             };
             (f_buf[j], p_buf[j], fr_buf[j], b_buf[j], g_buf[j]) = (f, p, fr, b, g);
         }
-        for (j, i) in cells.enumerate() {
+        for j in 0..len {
             let g_prev = gear;
             let (fuel_rate, p_eng, fr) = (f_buf[j], p_buf[j], fr_buf[j]);
             gear = g_buf[j];
-            gear_shifts += u32::from(gear != g_prev && i > 0);
+            gear_shifts += u32::from(gear != g_prev && start + j > 0);
             max_frac = if fr > max_frac { fr } else { max_frac };
             exceeded += u32::from(fr > 1.0 + 1e-9);
-            let dt = dt_s[i];
+            let dt = dt_b[j];
             let e_eng = p_eng * dt;
             brake_j += b_buf[j] * dt;
             if has_retarder {

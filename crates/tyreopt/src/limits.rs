@@ -405,9 +405,14 @@ pub fn range_of(field: &str) -> Option<&'static Range> {
     if bytes.len() > 64 {
         return None;
     }
-    // The table as a hash map, built once (the shared checks call this on every validation).
-    static INDEX: std::sync::OnceLock<std::collections::HashMap<&'static str, &'static Range>> =
-        std::sync::OnceLock::new();
+    // The table as a hash map, built once (the shared checks call this on every validation),
+    // with a word-at-a-time hash: the keys are short, fixed and not attacker-chosen.
+    type Index = std::collections::HashMap<
+        &'static str,
+        &'static Range,
+        std::hash::BuildHasherDefault<KeyHasher>,
+    >;
+    static INDEX: std::sync::OnceLock<Index> = std::sync::OnceLock::new();
     let index = INDEX.get_or_init(|| RANGES.iter().map(|r| (r.key, r)).collect());
     if !bytes.contains(&b'[') {
         return index.get(field).copied();
@@ -417,6 +422,48 @@ pub fn range_of(field: &str) -> Option<&'static Range> {
         _ => field.to_string(),
     };
     index.get(key.as_str()).copied()
+}
+
+/// A multiply–rotate hash over 8-byte words (the FxHash construction): a few instructions per
+/// word where SipHash takes dozens, for [`range_of`]'s fixed table of short keys.
+#[derive(Default, Clone, Copy)]
+struct KeyHasher(u64);
+
+impl KeyHasher {
+    const K: u64 = 0x51_7c_c1_b7_27_22_0a_95;
+
+    #[inline]
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(Self::K);
+    }
+}
+
+impl std::hash::Hasher for KeyHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(c);
+            self.add(u64::from_le_bytes(w));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut w = [0u8; 8];
+            w[..rest.len()].copy_from_slice(rest);
+            self.add(u64::from_le_bytes(w) ^ ((rest.len() as u64) << 59));
+        }
+    }
+
+    #[inline]
+    fn write_u8(&mut self, i: u8) {
+        self.add(u64::from(i));
+    }
+
+    #[inline]
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 /// Report keys that may be `null` in JSON, with the reason (the schema's optional numbers).

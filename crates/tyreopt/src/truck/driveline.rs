@@ -361,6 +361,10 @@ pub struct OptimalTable {
     p0: f64,
     dp_inv: f64,
     np: usize,
+    /// `nw − 1` and `np − 1` as floats: the last grid coordinates (the bounds test needs no
+    /// integer conversion).
+    fw_max: f64,
+    fp_max: f64,
     /// (fuel g/s, engine power W, load fraction, service-brake power W) per node, row-major over (w, p); f32
     /// halves the table (820 kB) so it stays in cache — 7 significant digits are far finer than
     /// the interpolation error.
@@ -413,6 +417,8 @@ impl OptimalTable {
             p0: p_min,
             dp_inv: 1.0 / dp,
             np,
+            fw_max: (nw - 1) as f64,
+            fp_max: (np - 1) as f64,
             nodes,
             gears,
         }
@@ -425,16 +431,16 @@ impl OptimalTable {
     pub fn covers(&self, w_wheel: f64, p_wheel: f64) -> bool {
         let fw = (w_wheel - self.w_min) * self.dw_inv;
         let fp = (p_wheel - self.p0) * self.dp_inv;
-        fw >= 0.0 && fw <= (self.nw - 1) as f64 && fp >= 0.0 && fp <= (self.np - 1) as f64
+        fw >= 0.0 && fw <= self.fw_max && fp >= 0.0 && fp <= self.fp_max
     }
 
     /// [`OptimalTable::at`] where [`OptimalTable::covers`], else `None` (one index computation
     /// for both).
-    #[inline]
+    #[inline(always)]
     pub fn lookup(&self, w_wheel: f64, p_wheel: f64) -> Option<([f64; 4], usize)> {
         let fw = (w_wheel - self.w_min) * self.dw_inv;
         let fp = (p_wheel - self.p0) * self.dp_inv;
-        if !(fw >= 0.0 && fw <= (self.nw - 1) as f64 && fp >= 0.0 && fp <= (self.np - 1) as f64) {
+        if !(fw >= 0.0 && fw <= self.fw_max && fp >= 0.0 && fp <= self.fp_max) {
             return None;
         }
         Some(self.interpolate(fw, fp))
@@ -448,11 +454,13 @@ impl OptimalTable {
         let ip = (fp as i32 as usize).min(self.np - 2);
         let tw = fw - iw as f64;
         let tp = fp - ip as f64;
-        let r0 = iw * self.np + ip;
-        let r1 = r0 + self.np;
+        let np = self.np;
+        let r0 = iw * np + ip;
+        // the four corners in one slice (one bounds check)
+        let quad = &self.nodes[r0..r0 + np + 2];
         let wide = |q: &[f32; 4]| q.map(f64::from);
-        let (a, b) = (wide(&self.nodes[r0]), wide(&self.nodes[r0 + 1]));
-        let (c, d) = (wide(&self.nodes[r1]), wide(&self.nodes[r1 + 1]));
+        let (a, b) = (wide(&quad[0]), wide(&quad[1]));
+        let (c, d) = (wide(&quad[np]), wide(&quad[np + 1]));
         // All four lanes at once, so the compiler can keep them in vector registers.
         let mut out = [0.0; 4];
         for k in 0..4 {
@@ -472,10 +480,10 @@ impl OptimalTable {
     pub fn at(&self, w_wheel: f64, p_wheel: f64) -> ([f64; 4], usize) {
         let fw = ((w_wheel - self.w_min) * self.dw_inv)
             .max(0.0)
-            .min((self.nw - 1) as f64);
+            .min(self.fw_max);
         let fp = ((p_wheel - self.p0) * self.dp_inv)
             .max(0.0)
-            .min((self.np - 1) as f64);
+            .min(self.fp_max);
         self.interpolate(fw, fp)
     }
 }
