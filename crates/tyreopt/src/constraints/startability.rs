@@ -48,8 +48,8 @@
 //! whole group's load again (`driven_share = 1`, the load centre at the drive axle).
 //!
 //! The largest grade is the first sign change of the surplus `traction − resistance` when α
-//! rises from 0, found by a scan of [`SCAN_STEPS`] steps over [0, α_hi] and bisection to
-//! 1e-10 rad; α_hi = 60° or just below the angle where the front axle would lift
+//! rises from 0, found by a scan of [`SCAN_STEPS`] steps over [0, α_hi] and the Illinois
+//! method (safeguarded regula falsi) to 1e-10 rad; α_hi = 60° or just below the angle where the front axle would lift
 //! (`tan α = b/h`). When the surplus is still positive at α_hi the grade is reported as α_hi
 //! (`capped = true`).
 
@@ -393,35 +393,84 @@ pub(crate) fn startability_unchecked(p: &StartabilityParams) -> Result<Startabil
         r.ok = false;
         return Ok(r);
     }
-    let mut lo = 0.0;
+    let (mut lo, mut f_lo) = (0.0, g0);
     let mut hi = None;
     for i in 1..=SCAN_STEPS {
         let a = alpha_hi * i as f64 / SCAN_STEPS as f64;
-        if p.surplus_n(a) < 0.0 {
-            hi = Some(a);
+        let f = p.surplus_n(a);
+        if f < 0.0 {
+            hi = Some((a, f));
             break;
         }
-        lo = a;
+        (lo, f_lo) = (a, f);
     }
-    let Some(mut hi) = hi else {
+    let Some((hi, f_hi)) = hi else {
         return Ok(finish(alpha_hi, true));
     };
-    // Bisection: surplus(lo) >= 0 > surplus(hi).
-    while hi - lo > 1e-10 {
-        let mid = 0.5 * (lo + hi);
-        if p.surplus_n(mid) >= 0.0 {
-            lo = mid;
+    Ok(finish(
+        refine_root(|a| p.surplus_n(a), (lo, f_lo), (hi, f_hi)),
+        false,
+    ))
+}
+
+/// The last α [rad] with `f(α) >= 0` within 1e-10 rad of the sign change in `[lo, hi]`,
+/// given `f(lo) >= 0 > f(hi)`: the Illinois method (regula falsi that halves the retained
+/// end's value when the same end is kept twice, so both ends close in), with bisection
+/// wherever the secant step leaves the bracket or is non-finite. Converges in about ten
+/// evaluations where bisection takes about thirty; the bracket always holds the sign change.
+fn refine_root(f: impl Fn(f64) -> f64, lo: (f64, f64), hi: (f64, f64)) -> f64 {
+    let ((mut lo, mut f_lo), (mut hi, mut f_hi)) = (lo, hi);
+    let mut kept = 0i8; // +1: lo kept last time, −1: hi kept
+    for _ in 0..200 {
+        if hi - lo <= 1e-10 {
+            break;
+        }
+        let secant = lo + (hi - lo) * f_lo / (f_lo - f_hi);
+        let mid = if secant > lo && secant < hi {
+            secant
         } else {
-            hi = mid;
+            0.5 * (lo + hi)
+        };
+        let fm = f(mid);
+        if fm >= 0.0 {
+            (lo, f_lo) = (mid, fm);
+            if kept == -1 {
+                f_hi *= 0.5;
+            }
+            kept = -1;
+        } else {
+            (hi, f_hi) = (mid, fm);
+            if kept == 1 {
+                f_lo *= 0.5;
+            }
+            kept = 1;
         }
     }
-    Ok(finish(lo, false))
+    lo
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn refine_root_closes_in_on_smooth_and_stepped_sign_changes() {
+        // cos α − α = 0 at the Dottie number 0.739085133215160641655…
+        let n = std::cell::Cell::new(0);
+        let f = |a: f64| {
+            n.set(n.get() + 1);
+            a.cos() - a
+        };
+        let r = refine_root(f, (0.0, 1.0), (1.0, 1.0f64.cos() - 1.0));
+        assert!((r - 0.739_085_133_215_160_6).abs() < 1e-10, "{r}");
+        assert!(r.cos() - r >= 0.0);
+        assert!(n.get() <= 12, "{} evaluations", n.get());
+        // a step (a kink or the steer axle lifting): falls back on halving, still 1e-10
+        let step = |a: f64| if a < 0.3 { 1.0 } else { -1.0 };
+        let r = refine_root(step, (0.0, 1.0), (1.0, -1.0));
+        assert!(r < 0.3 && 0.3 - r <= 1e-10, "{r}");
+    }
 
     /// A 4x2 rigid truck, 18 t, constant μ (no load sensitivity), no load transfer: the thesis form.
     pub(crate) fn truck() -> StartabilityParams {

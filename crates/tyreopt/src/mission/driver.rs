@@ -286,7 +286,8 @@ impl Cycle {
     }
 }
 
-/// Compile a road into a feasible speed trace (see the module docs).
+/// Compile a road into a feasible speed trace (see the module docs): [`resample`] then
+/// [`compile_on`].
 ///
 /// `constant_speed_kmh` replaces the whole profile (stops and start included) by that speed, as in
 /// thesis Figure 17; `height_scale` multiplies every grade (thesis Table 6).
@@ -299,6 +300,58 @@ pub fn compile(
     height_scale: f64,
     lateral_accel_rms_m_s2: f64,
 ) -> Result<Cycle> {
+    let grid = resample(road, settings.step_m, height_scale)?;
+    compile_on(
+        &grid,
+        settings,
+        limits,
+        veh,
+        constant_speed_kmh,
+        lateral_accel_rms_m_s2,
+    )
+}
+
+/// A road resampled on the drive's fine grid: what depends on the road, the step and the
+/// height scale only (not on the truck or its load), so it is computed once per loaded road
+/// and shared by every compile on it ([`crate::mission::Mission::road_grid`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadGrid {
+    /// Road name.
+    pub name: String,
+    /// Distance of the first node \[m\].
+    pub s0_m: f64,
+    /// Cell length \[m\] (the step, adjusted to span the road exactly).
+    pub ds_m: f64,
+    /// Per cell: sin of the road angle [-].
+    pub sin_a: Vec<f64>,
+    /// Per cell: cos of the road angle [-].
+    pub cos_a: Vec<f64>,
+    /// Per cell: the lowest target speed of the rows it overlaps \[m/s\].
+    pub v_target_mps: Vec<f64>,
+    /// Per cell: the largest road curvature of the rows it overlaps \[1/m\].
+    pub curvature_per_m: Vec<f64>,
+    /// Per node: altitude \[m\].
+    pub h_node_m: Vec<f64>,
+    /// Per node: standstill time \[s\].
+    pub stop_s: Vec<f64>,
+    /// Per node: speed limit \[m/s\]: 0 at stops, else the neighbouring cells' lower target.
+    pub vlim_node_mps: Vec<f64>,
+}
+
+impl RoadGrid {
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.sin_a.len()
+    }
+    /// Whether the grid has no cells.
+    pub fn is_empty(&self) -> bool {
+        self.sin_a.is_empty()
+    }
+}
+
+/// Resample `road` on cells of about `step_m` \[m\] with every grade times `height_scale`
+/// (see the module docs: altitudes, stops, targets, curvature).
+pub fn resample(road: &super::RoadProfile, step_m: f64, height_scale: f64) -> Result<RoadGrid> {
     let nrow = road.distance_m.len();
     if nrow < 2 {
         return Err(Error::invalid(
@@ -306,7 +359,7 @@ pub fn compile(
             "needs at least two rows",
         ));
     }
-    let ds = settings.step_m;
+    let ds = step_m;
     let s0 = road.distance_m[0];
     let s_end = road.distance_m[nrow - 1];
     let length = s_end - s0;
@@ -385,7 +438,6 @@ pub fn compile(
     let mut hint = 0usize;
     let mut row = 0usize;
     let mut h_prev = alt_at(s0, &mut hint);
-    let h_start = h_prev;
     h_node.push(h_prev);
     for c in 0..n {
         let a = s0 + c as f64 * ds;
@@ -414,34 +466,60 @@ pub fn compile(
         vt.push(kmh_to_mps(v));
         curv.push(k);
     }
+    // Node limits from cell targets: a node may not exceed either neighbouring cell's target.
+    for i in 0..=n {
+        let left = if i > 0 { vt[i - 1] } else { f64::INFINITY };
+        let right = if i < n { vt[i] } else { f64::INFINITY };
+        vlim_node[i] = vlim_node[i].min(left).min(right);
+    }
+    Ok(RoadGrid {
+        name: road.name.clone(),
+        s0_m: s0,
+        ds_m: ds,
+        sin_a,
+        cos_a,
+        v_target_mps: vt,
+        curvature_per_m: curv,
+        h_node_m: h_node,
+        stop_s,
+        vlim_node_mps: vlim_node,
+    })
+}
+
+/// Plan the speed trace on a resampled road for one truck and driver (see the module docs).
+pub fn compile_on(
+    grid: &RoadGrid,
+    settings: &DriverSettings,
+    limits: &AccelLimits,
+    veh: &VehicleForDriver,
+    constant_speed_kmh: Option<f64>,
+    lateral_accel_rms_m_s2: f64,
+) -> Result<Cycle> {
+    let (n, ds, s0) = (grid.len(), grid.ds_m, grid.s0_m);
+    let (sin_a, cos_a, vt) = (&grid.sin_a, &grid.cos_a, &grid.v_target_mps);
+    let altitude_change_m = grid.h_node_m[n] - grid.h_node_m[0];
     if let Some(vc) = constant_speed_kmh {
         let v = kmh_to_mps(vc);
         let cells = n;
         let v_node = vec![v; cells + 1];
         return Ok(assemble(
             FineGrid {
-                name: road.name.clone(),
+                name: grid.name.clone(),
                 ds,
                 v_node,
                 v_target: vec![v; cells],
-                sin_a,
-                cos_a,
+                sin_a: sin_a.clone(),
+                cos_a: cos_a.clone(),
                 coast: vec![false; cells],
-                curv,
+                curv: grid.curvature_per_m.clone(),
                 stop_s: vec![0.0; cells + 1],
-                altitude_change_m: h_prev - h_start,
+                altitude_change_m,
             },
             limits,
             lateral_accel_rms_m_s2,
             settings.max_merged_step_m,
             settings.merge_grade_band_pct,
         ));
-    }
-    // Node limits from cell targets: a node may not exceed either neighbouring cell's target.
-    for i in 0..=n {
-        let left = if i > 0 { vt[i - 1] } else { f64::INFINITY };
-        let right = if i < n { vt[i] } else { f64::INFINITY };
-        vlim_node[i] = vlim_node[i].min(left).min(right);
     }
     let mut accel = AccelLimit {
         margin: 1.0 - settings.traction_margin_pct / 100.0,
@@ -452,11 +530,11 @@ pub fn compile(
         traction_at: CurveCursor::new(&veh.max_traction_n),
         acc_at: CurveCursor::new(&limits.acc),
     };
-    let at = |i: usize| (road.name.as_str(), s0 + i as f64 * ds);
+    let at = |i: usize| (grid.name.as_str(), s0 + i as f64 * ds);
     let (v, coast) = match settings.model {
         DriverModel::Simple => {
             // Backward pass: brake early at the deceleration limit.
-            let mut v = vlim_node.clone();
+            let mut v = grid.vlim_node_mps.clone();
             let mut dec_at = CurveCursor::new(&limits.dec);
             for i in (0..n).rev() {
                 let vn = v[i + 1];
@@ -476,7 +554,7 @@ pub fn compile(
                     // two consecutive stop nodes: let the truck creep through the cell
                     v[i + 1] = (2.0 * limits.acc.at(0.0) * ds)
                         .sqrt()
-                        .min(vlim_node[i + 1].max(CRAWL_MPS));
+                        .min(grid.vlim_node_mps[i + 1].max(CRAWL_MPS));
                 }
             }
             (v, vec![false; n])
@@ -484,11 +562,11 @@ pub fn compile(
         DriverModel::Vecto => super::lookahead::vecto_trace(
             &super::lookahead::Grid {
                 ds,
-                sin_a: &sin_a,
-                cos_a: &cos_a,
-                h: &h_node,
-                vt: &vt,
-                vlim: &vlim_node,
+                sin_a,
+                cos_a,
+                h: &grid.h_node_m,
+                vt,
+                vlim: &grid.vlim_node_mps,
             },
             limits,
             veh,
@@ -499,16 +577,16 @@ pub fn compile(
     };
     Ok(assemble(
         FineGrid {
-            name: road.name.clone(),
+            name: grid.name.clone(),
             ds,
             v_node: v,
-            v_target: vt,
-            sin_a,
-            cos_a,
+            v_target: vt.clone(),
+            sin_a: sin_a.clone(),
+            cos_a: cos_a.clone(),
             coast,
-            curv,
-            stop_s,
-            altitude_change_m: h_prev - h_start,
+            curv: grid.curvature_per_m.clone(),
+            stop_s: grid.stop_s.clone(),
+            altitude_change_m,
         },
         limits,
         lateral_accel_rms_m_s2,

@@ -218,6 +218,31 @@ pub struct Mission {
     road: Arc<RoadProfile>,
     limits: Arc<AccelLimits>,
     phi0_m3: f64,
+    derived: Arc<RoadDerived>,
+}
+
+/// What the evaluation derives from the road alone: computed once per loaded road and shared
+/// by the missions made from it with [`Mission::with_spec`] (a payload or price sweep does not
+/// walk the road's rows again).
+#[derive(Debug)]
+struct RoadDerived {
+    /// Whether any row has a curvature.
+    curved: bool,
+    /// The road on the fine grid, per (step \[m\], height scale) bit patterns; the most recent
+    /// few kept.
+    grids: std::sync::Mutex<Vec<((u64, u64), Arc<driver::RoadGrid>)>>,
+}
+
+/// How many resampled grids a road keeps (sweeps over the step or the height scale).
+const ROAD_GRIDS_KEPT: usize = 8;
+
+impl RoadDerived {
+    fn new(road: &RoadProfile) -> Self {
+        RoadDerived {
+            curved: road.curvature_per_m.iter().any(|k| *k != 0.0),
+            grids: std::sync::Mutex::new(Vec::new()),
+        }
+    }
 }
 
 impl std::ops::Deref for Mission {
@@ -247,6 +272,16 @@ impl Mission {
         road: Arc<RoadProfile>,
         limits: Arc<AccelLimits>,
     ) -> Result<Self> {
+        let derived = Arc::new(RoadDerived::new(&road));
+        Self::with_derived(spec, road, limits, derived)
+    }
+
+    fn with_derived(
+        spec: MissionSpec,
+        road: Arc<RoadProfile>,
+        limits: Arc<AccelLimits>,
+        derived: Arc<RoadDerived>,
+    ) -> Result<Self> {
         spec.validate()?;
         let phi0_m3 = parse_roughness(&spec.roughness)?;
         Ok(Mission {
@@ -254,6 +289,7 @@ impl Mission {
             road,
             limits,
             phi0_m3,
+            derived,
         })
     }
 
@@ -272,7 +308,49 @@ impl Mission {
                 "different limits must be loaded (formats::load), not swapped into a mission",
             ));
         }
-        Mission::new(spec, self.road.clone(), self.limits.clone())
+        Mission::with_derived(
+            spec,
+            self.road.clone(),
+            self.limits.clone(),
+            self.derived.clone(),
+        )
+    }
+
+    /// Whether the road has curvature on any row.
+    pub fn road_is_curved(&self) -> bool {
+        self.derived.curved
+    }
+
+    /// The road resampled on this mission's fine grid (`driver.step_m`, `road_height_scale`),
+    /// computed on first use and shared with the missions on the same road.
+    pub fn road_grid(&self) -> Result<Arc<driver::RoadGrid>> {
+        let key = (
+            self.spec.driver.step_m.to_bits(),
+            self.spec.road_height_scale.to_bits(),
+        );
+        let lock = || {
+            self.derived
+                .grids
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+        };
+        if let Some((_, g)) = lock().iter().find(|(k, _)| *k == key) {
+            return Ok(g.clone());
+        }
+        // computed outside the lock; two threads may both compute it, with the same result
+        let g = Arc::new(driver::resample(
+            &self.road,
+            self.spec.driver.step_m,
+            self.spec.road_height_scale,
+        )?);
+        let mut grids = lock();
+        if !grids.iter().any(|(k, _)| *k == key) {
+            if grids.len() >= ROAD_GRIDS_KEPT {
+                grids.remove(0);
+            }
+            grids.push((key, g.clone()));
+        }
+        Ok(g)
     }
 
     /// The inputs as given.

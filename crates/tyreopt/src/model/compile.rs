@@ -69,13 +69,12 @@ pub fn compile(truck: &Truck, mission: &Mission) -> Result<Compiled> {
             radius_m,
         )?,
     };
-    let cycle = crate::mission::driver::compile(
-        mission.road(),
+    let cycle = crate::mission::driver::compile_on(
+        &*mission.road_grid()?,
         &mission.driver,
         mission.limits(),
         &drv,
         mission.constant_speed_kmh,
-        mission.road_height_scale,
         mission.lateral_accel_rms_m_s2,
     )?;
     let vehicle = Vehicle {

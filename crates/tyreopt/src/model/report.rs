@@ -499,7 +499,7 @@ fn tyre_data(t: &Tyre, model: crate::tyre::RrcChoice) -> TyreData {
 
 /// What the lateral wear share stands for on this mission.
 pub(super) fn lateral_source(m: &crate::mission::Mission) -> String {
-    let curved = m.road().curvature_per_m.iter().any(|k| *k != 0.0);
+    let curved = m.road_is_curved();
     let a = m.lateral_accel_rms_m_s2;
     match (curved, a > 0.0) {
         (true, true) => format!(
