@@ -230,8 +230,11 @@ struct RoadDerived {
     curved: bool,
     /// The road on the fine grid, per (step \[m\], height scale) bit patterns; the most recent
     /// few kept.
-    grids: std::sync::Mutex<Vec<((u64, u64), Arc<driver::RoadGrid>)>>,
+    grids: std::sync::Mutex<Vec<GridEntry>>,
 }
+
+/// A resampled road and its key: the (step \[m\], height scale) bit patterns.
+type GridEntry = ((u64, u64), Arc<driver::RoadGrid>);
 
 /// How many resampled grids a road keeps (sweeps over the step or the height scale).
 const ROAD_GRIDS_KEPT: usize = 8;
