@@ -261,3 +261,49 @@ fn truck_with_spec_shares_tables_only_when_the_powertrain_is_unchanged() {
     let e = truck.with_spec(bad).unwrap_err().to_string();
     assert!(e.starts_with("truck.cd_a_m2:"), "{e}");
 }
+
+#[test]
+fn mission_with_spec_shares_the_road_grid_only_for_the_same_step_and_height() {
+    let s = coarse();
+    let loader = Loader::new();
+    let truck = loader.truck(&s.truck).unwrap();
+    let mission = loader.mission(&s.mission).unwrap();
+    let g0 = mission.road_grid().unwrap();
+    assert!(Arc::ptr_eq(&g0, &mission.road_grid().unwrap()));
+    // the grid is the road's own resample
+    let direct = tyreopt::mission::driver::resample(
+        mission.road(),
+        s.mission.driver.step_m,
+        s.mission.road_height_scale,
+    )
+    .unwrap();
+    assert_eq!(*g0, direct);
+    assert!(!mission.road_is_curved());
+
+    // a payload change keeps the grid; a step or height change makes a new one
+    let mut heavy = s.mission.clone();
+    heavy.payload_kg *= 0.8;
+    let m_heavy = mission.with_spec(heavy.clone()).unwrap();
+    assert!(Arc::ptr_eq(&g0, &m_heavy.road_grid().unwrap()));
+    let mut fine = s.mission.clone();
+    fine.driver.step_m = 50.0;
+    let g_fine = mission.with_spec(fine).unwrap().road_grid().unwrap();
+    assert!(!Arc::ptr_eq(&g0, &g_fine));
+    assert_eq!(g_fine.len(), 2 * g0.len());
+    let mut hilly = s.mission.clone();
+    hilly.road_height_scale = 2.0;
+    let g_hilly = mission.with_spec(hilly).unwrap().road_grid().unwrap();
+    assert_eq!(g_hilly.len(), g0.len());
+    let rise = |g: &tyreopt::mission::driver::RoadGrid| g.h_node_m[g.len()] - g.h_node_m[0];
+    assert!((rise(&g_hilly) - 2.0 * rise(&g0)).abs() < 1e-9);
+
+    // and a mission made with with_spec evaluates like one loaded afresh from its spec
+    let fit = Fitment::new(&s.fitment, &loader.rrc_setup(&s.options).unwrap()).unwrap();
+    let via_with_spec = tyreopt::compile(&truck, &m_heavy)
+        .unwrap()
+        .evaluate(&fit)
+        .unwrap();
+    let mut fresh = s.clone();
+    fresh.mission = heavy;
+    assert_eq!(via_with_spec, evaluate(&fresh).unwrap());
+}
