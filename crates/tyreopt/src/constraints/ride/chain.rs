@@ -420,8 +420,8 @@ impl LinearModel {
                 b[k] -= l * b[k - 1];
             }
             let m2 = p.norm_sqr();
-            // a tiny or NaN pivot: let the pivoted solve decide
-            if m2.sqrt().partial_cmp(&tiny) != Some(std::cmp::Ordering::Greater) {
+            // a tiny or NaN pivot (|p| <= tiny, compared squared): let the pivoted solve decide
+            if m2.partial_cmp(&(tiny * tiny)) != Some(std::cmp::Ordering::Greater) {
                 return None;
             }
             inv_p[k] = p.conj() * (1.0 / m2);

@@ -556,7 +556,13 @@ pub(crate) fn ride_comfort_histogram_unchecked(
         // a_w²(v) = a_w²(1 m/s)·v^(w−1) for a fixed time band (docs/PHYSICS-NOTES.md §2.3).
         let unit = lin.mean_square(grid, road, 1.0, true)?;
         for b in speeds {
-            aw2 += b.weight * unit * b.speed_mps.powf(road.waviness - 1.0);
+            // v^(w−1); w = 2 (the default road) is v itself, without powf
+            let scale = if road.waviness == 2.0 {
+                b.speed_mps
+            } else {
+                b.speed_mps.powf(road.waviness - 1.0)
+            };
+            aw2 += b.weight * unit * scale;
         }
     }
     Ok(finish(aw2 / wsum, modes, settings))
