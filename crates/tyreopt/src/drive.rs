@@ -49,7 +49,15 @@
 //! metres along the road).
 //!
 //! The loop is a tight pass over plain arrays: no allocation, no trait objects (the trace
-//! [`Recorder`] is a generic parameter, a no-op unless a trace is asked for).
+//! [`Recorder`] is a generic parameter, a no-op unless a trace is asked for). Its fast path
+//! (fuel-optimal through the table, the default) computes per cell only what depends on the
+//! cell's forces — traction or braking, the longitudinal slip and wear, the engine — and takes
+//! everything linear in the cells from sums over the cycle: air, grade and inertia work and the
+//! time from [`CycleSums`], the rolling work, mean RRC and temperature and the toe and lateral
+//! wear as dot products of each axle's speed-node table with the cycle's per-node weights. It
+//! equals the general loop to ~1e-15 relative (the sums run in another order; tested to
+//! 1e-12), and a recorded run returns the fast path's result, so a report does not depend on
+//! whether a trace was written.
 
 use crate::mission::Cycle;
 use crate::mission::driver::CycleSums;

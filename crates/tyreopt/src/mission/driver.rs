@@ -32,7 +32,17 @@
 //!
 //! The trace depends on the truck and mission only (a reference tyre sets the wheel radius and
 //! RRC for step 4), so every tyre is evaluated on exactly the same drive — fair comparisons,
-//! and compile-once-evaluate-many.
+//! and compile-once-evaluate-many. Steps 1–2 depend on the road, the step and the height scale
+//! alone ([`resample`] → [`RoadGrid`], computed once per loaded road and shared by its
+//! missions); steps 3–4 on the truck ([`compile_on`]).
+//!
+//! Finally runs of constant-speed cruise cells are merged, up to
+//! `DriverSettings::max_merged_step_m` (500 m) and while the grade stays within
+//! `DriverSettings::merge_grade_band_pct` (±0.3 %) of the run's first cell, keeping its
+//! altitude change (Σ sin α·ds), Σ cos α·ds and mean square curvature exactly; cells where the
+//! speed changes stay fine. On the default roads that takes LongHaul from 10 019 fine cells to
+//! 1 075 and moves fuel by −0.03 % against 1 m cells without merging (RegionalDelivery: 2 040
+//! cells, −0.12 %; tested < 0.3 %).
 //!
 //! Kinematics are exact for uniform acceleration within a cell: `v1² = v0² + 2·a·ds`,
 //! `dt = 2·ds/(v0 + v1)`, and the mean of v² over distance is `(v0² + v1²)/2` (v² is linear in
