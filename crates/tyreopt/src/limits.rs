@@ -412,9 +412,21 @@ pub fn range_of(field: &str) -> Option<&'static Range> {
         &'static Range,
         std::hash::BuildHasherDefault<KeyHasher>,
     >;
-    static INDEX: std::sync::OnceLock<Index> = std::sync::OnceLock::new();
-    let index = INDEX.get_or_init(|| RANGES.iter().map(|r| (r.key, r)).collect());
+    static INDEX: std::sync::OnceLock<(Index, KeyFilter)> = std::sync::OnceLock::new();
+    let (index, filter) = INDEX.get_or_init(|| {
+        let index: Index = RANGES.iter().map(|r| (r.key, r)).collect();
+        let mut filter = KeyFilter::default();
+        for r in RANGES {
+            filter.insert(r.key);
+        }
+        (index, filter)
+    });
     if !bytes.contains(&b'[') {
+        // most checked fields (the physics functions' arguments) have no row: a filter
+        // answers those without probing the map
+        if !filter.may_contain(field) {
+            return None;
+        }
         return index.get(field).copied();
     }
     let key = match (field.find('['), field.rfind(']')) {
@@ -422,6 +434,32 @@ pub fn range_of(field: &str) -> Option<&'static Range> {
         _ => field.to_string(),
     };
     index.get(key.as_str()).copied()
+}
+
+/// A 1024-bit filter of the table's keys (one bit per key, from [`KeyHasher`]): a clear bit
+/// means the key is certainly not in the table; a set bit means look it up.
+#[derive(Default)]
+struct KeyFilter([u64; 16]);
+
+impl KeyFilter {
+    fn bit(key: &str) -> (usize, u64) {
+        use std::hash::Hasher;
+        let mut h = KeyHasher::default();
+        h.write(key.as_bytes());
+        let b = (h.finish() >> 54) as usize; // the top 10 bits
+        (b >> 6, 1u64 << (b & 63))
+    }
+
+    fn insert(&mut self, key: &str) {
+        let (w, m) = Self::bit(key);
+        self.0[w] |= m;
+    }
+
+    #[inline]
+    fn may_contain(&self, key: &str) -> bool {
+        let (w, m) = Self::bit(key);
+        self.0[w] & m != 0
+    }
 }
 
 /// A multiply–rotate hash over 8-byte words (the FxHash construction): a few instructions per
@@ -682,5 +720,25 @@ mod tests {
         assert!(check_table("truck.powertrain.gear_ratios[3]", 1e3).is_err());
         assert!(check_table("truck.powertrain.gear_ratios[3]", 3.0).is_ok());
         assert!(check_table("not.a.key", 1e300).is_ok());
+    }
+
+    #[test]
+    fn every_row_is_found_by_its_key_and_only_by_it() {
+        // the filter and the hash must never hide a row
+        for r in RANGES {
+            let found = range_of(r.key).unwrap_or_else(|| panic!("{} not found", r.key));
+            assert_eq!(found.key, r.key);
+            // a key one character longer or shorter is another key
+            assert!(range_of(&format!("{}x", r.key)).is_none_or(|x| x.key != r.key));
+            assert!(range_of(&r.key[..r.key.len() - 1]).is_none_or(|x| x.key != r.key));
+        }
+        for miss in [
+            "",
+            "load_n",
+            "ride.front.tyre_k_n_per_m",
+            "tyre.pressure_kpa!",
+        ] {
+            assert!(range_of(miss).is_none(), "{miss}");
+        }
     }
 }

@@ -620,19 +620,21 @@ impl<V: Clone> Cache<V> {
         }
     }
 
+    /// The value for `key`, made once: `make` runs under the cache's lock, so threads asking
+    /// for the same input at the same time wait for one read (one surrogate fit, one road
+    /// parse) instead of each doing it. (`make` must not use this same cache.)
     fn get_or(&self, key: &str, make: impl FnOnce() -> Result<V>) -> Result<V> {
-        if let Ok(e) = self.entries.lock()
-            && let Some((_, v)) = e.iter().find(|(k, _)| k == key)
-        {
+        let Ok(mut e) = self.entries.lock() else {
+            return make(); // poisoned by a panic elsewhere: no caching
+        };
+        if let Some((_, v)) = e.iter().find(|(k, _)| k == key) {
             return Ok(v.clone());
         }
         let v = make()?;
-        if let Ok(mut e) = self.entries.lock() {
-            if e.len() >= self.cap {
-                e.remove(0);
-            }
-            e.push((key.to_string(), v.clone()));
+        if e.len() >= self.cap {
+            e.remove(0);
         }
+        e.push((key.to_string(), v.clone()));
         Ok(v)
     }
 }
@@ -707,6 +709,8 @@ pub struct Options {
 #[derive(Debug)]
 pub struct Loader {
     roads: Cache<Arc<RoadProfile>>,
+    /// What is derived from each road (its fine grids), shared by the missions on it.
+    road_caches: Cache<Arc<crate::mission::RoadCache>>,
     engines: Cache<Arc<Engine>>,
     limits: Cache<Arc<AccelLimits>>,
     surrogates: Cache<Arc<RrcSurrogate>>,
@@ -717,6 +721,7 @@ impl Default for Loader {
     fn default() -> Self {
         Loader {
             roads: Cache::new(64),
+            road_caches: Cache::new(64),
             engines: Cache::new(16),
             limits: Cache::new(16),
             surrogates: Cache::new(8),
@@ -821,10 +826,15 @@ impl Loader {
     /// A validated mission with its road and acceleration limits.
     pub fn mission(&self, spec: &MissionSpec) -> Result<Mission> {
         spec.validate()?;
-        Mission::new(
+        let road = self.road(&spec.road)?;
+        let cache = self.road_caches.get_or(&file_key(&spec.road), || {
+            Ok(Arc::new(crate::mission::RoadCache::new(&road)))
+        })?;
+        Mission::with_cache(
             spec.clone(),
-            self.road(&spec.road)?,
+            road,
             self.accel_limits(&spec.driver.acceleration_limits)?,
+            cache,
         )
     }
 

@@ -321,6 +321,14 @@ pub fn compile(
     )
 }
 
+/// Roads resampled so far in this process ([`resample`] calls), a diagnostic: the missions on
+/// one loaded road share its fine grid (tested).
+pub fn resamples_performed() -> usize {
+    RESAMPLES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+static RESAMPLES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// A road resampled on the drive's fine grid: what depends on the road, the step and the
 /// height scale only (not on the truck or its load), so it is computed once per loaded road
 /// and shared by every compile on it ([`crate::mission::Mission::road_grid`]).
@@ -362,6 +370,7 @@ impl RoadGrid {
 /// Resample `road` on cells of about `step_m` \[m\] with every grade times `height_scale`
 /// (see the module docs: altitudes, stops, targets, curvature).
 pub fn resample(road: &super::RoadProfile, step_m: f64, height_scale: f64) -> Result<RoadGrid> {
+    RESAMPLES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let nrow = road.distance_m.len();
     if nrow < 2 {
         return Err(Error::invalid(

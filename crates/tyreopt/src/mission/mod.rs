@@ -218,14 +218,17 @@ pub struct Mission {
     road: Arc<RoadProfile>,
     limits: Arc<AccelLimits>,
     phi0_m3: f64,
-    derived: Arc<RoadDerived>,
+    derived: Arc<RoadCache>,
 }
 
-/// What the evaluation derives from the road alone: computed once per loaded road and shared
-/// by the missions made from it with [`Mission::with_spec`] (a payload or price sweep does not
-/// walk the road's rows again).
+/// What the evaluation derives from a loaded road alone: computed once per road and shared by
+/// the missions on it — those made with [`Mission::with_spec`], and those a
+/// [`crate::formats::load::Loader`] makes for the same road file — so a payload or price sweep
+/// does not walk the road's rows again.
 #[derive(Debug)]
-struct RoadDerived {
+pub struct RoadCache {
+    /// The road it belongs to (a mission on another road does not use it).
+    road: Arc<RoadProfile>,
     /// Whether any row has a curvature.
     curved: bool,
     /// The road on the fine grid, per (step \[m\], height scale) bit patterns; the most recent
@@ -239,9 +242,11 @@ type GridEntry = ((u64, u64), Arc<driver::RoadGrid>);
 /// How many resampled grids a road keeps (sweeps over the step or the height scale).
 const ROAD_GRIDS_KEPT: usize = 8;
 
-impl RoadDerived {
-    fn new(road: &RoadProfile) -> Self {
-        RoadDerived {
+impl RoadCache {
+    /// An empty cache for `road` (its curvature flag taken now, grids on first use).
+    pub fn new(road: &Arc<RoadProfile>) -> Self {
+        RoadCache {
+            road: road.clone(),
             curved: road.curvature_per_m.iter().any(|k| *k != 0.0),
             grids: std::sync::Mutex::new(Vec::new()),
         }
@@ -275,16 +280,23 @@ impl Mission {
         road: Arc<RoadProfile>,
         limits: Arc<AccelLimits>,
     ) -> Result<Self> {
-        let derived = Arc::new(RoadDerived::new(&road));
-        Self::with_derived(spec, road, limits, derived)
+        let derived = Arc::new(RoadCache::new(&road));
+        Self::with_cache(spec, road, limits, derived)
     }
 
-    fn with_derived(
+    /// [`Mission::new`] sharing `cache` (the road's derived data) with the other missions on
+    /// the same road; a cache made for another road is not used.
+    pub fn with_cache(
         spec: MissionSpec,
         road: Arc<RoadProfile>,
         limits: Arc<AccelLimits>,
-        derived: Arc<RoadDerived>,
+        cache: Arc<RoadCache>,
     ) -> Result<Self> {
+        let derived = if Arc::ptr_eq(&cache.road, &road) {
+            cache
+        } else {
+            Arc::new(RoadCache::new(&road))
+        };
         spec.validate()?;
         let phi0_m3 = parse_roughness(&spec.roughness)?;
         Ok(Mission {
@@ -311,7 +323,7 @@ impl Mission {
                 "different limits must be loaded (formats::load), not swapped into a mission",
             ));
         }
-        Mission::with_derived(
+        Mission::with_cache(
             spec,
             self.road.clone(),
             self.limits.clone(),
@@ -331,28 +343,24 @@ impl Mission {
             self.spec.driver.step_m.to_bits(),
             self.spec.road_height_scale.to_bits(),
         );
-        let lock = || {
-            self.derived
-                .grids
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-        };
-        if let Some((_, g)) = lock().iter().find(|(k, _)| *k == key) {
+        // resampled under the lock: threads compiling on the same road at once wait for one
+        let mut grids = self
+            .derived
+            .grids
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, g)) = grids.iter().find(|(k, _)| *k == key) {
             return Ok(g.clone());
         }
-        // computed outside the lock; two threads may both compute it, with the same result
         let g = Arc::new(driver::resample(
             &self.road,
             self.spec.driver.step_m,
             self.spec.road_height_scale,
         )?);
-        let mut grids = lock();
-        if !grids.iter().any(|(k, _)| *k == key) {
-            if grids.len() >= ROAD_GRIDS_KEPT {
-                grids.remove(0);
-            }
-            grids.push((key, g.clone()));
+        if grids.len() >= ROAD_GRIDS_KEPT {
+            grids.remove(0);
         }
+        grids.push((key, g.clone()));
         Ok(g)
     }
 

@@ -348,6 +348,7 @@ impl RrcSurrogate {
     /// no duplicates) with `kernel`. The normalisation domain is the validity region. Errors
     /// name `samples[i].field`.
     pub fn fit(samples: &[RrcSample], kernel: Kernel) -> Result<Self> {
+        FITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         for (i, s) in samples.iter().enumerate() {
             validate_sample(s).map_err(|(col, msg)| {
                 Error::invalid(format!("samples[{i}].{}", INPUT_OR_RRC[col]), msg)
@@ -1060,6 +1061,14 @@ fn check_sample_count(n: usize, source: &str, line_of: impl Fn(usize) -> usize) 
     }
     Ok(())
 }
+
+/// Surrogate fits so far in this process ([`RrcSurrogate::fit`] calls), a diagnostic: a study
+/// fits each sample set once however many points it has (tested).
+pub fn fits_performed() -> usize {
+    FITS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+static FITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
 #[cfg(test)]
 mod tests {
