@@ -72,6 +72,22 @@ fn validated_types_reject_bad_specs_and_name_the_field() {
     );
     assert!(e.to_string().starts_with("pressure_kpa:"), "{e}");
     assert!(e.to_string().contains("-1"), "{e}");
+    // the stiffness laws' constants are checked when the tyre is loaded (preparing a fitment
+    // computes with them unchecked)
+    let mut slip = good.clone();
+    slip.slip_stiffness.coefficient_per_unit_slip = -1.0;
+    let e = Tyre::try_from(slip).unwrap_err().to_string();
+    assert!(
+        e.starts_with("slip_stiffness.coefficient_per_unit_slip:"),
+        "{e}"
+    );
+    let mut vert = good.clone();
+    vert.vertical_stiffness.calibration_factor = 0.0;
+    let e = Tyre::try_from(vert).unwrap_err().to_string();
+    assert!(
+        e.starts_with("vertical_stiffness.calibration_factor:"),
+        "{e}"
+    );
 
     let rrc = RrcSetup::default();
     let e = Fitment::new(

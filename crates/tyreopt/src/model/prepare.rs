@@ -8,7 +8,8 @@ use crate::tyre::rating::ISO28580_C3_SPEED_KMH;
 use crate::tyre::rrc::declared_rrc;
 use crate::tyre::rrc_surrogate::{OutsidePolicy, Region, RrcInputs, RrcSurrogate};
 use crate::tyre::stiffness::{
-    cornering_stiffness_n_per_rad, longitudinal_slip_stiffness_n, vertical_stiffness_n_per_m,
+    cornering_stiffness_unchecked, longitudinal_slip_stiffness_unchecked,
+    vertical_stiffness_unchecked,
 };
 use crate::tyre::temperature::TyreThermalGeometry;
 use crate::tyre::wear::{WearModel, WearOperatingPoint};
@@ -339,23 +340,38 @@ impl Compiled {
         let net_tyre_price = (tyre.price + tyre.fitting_cost - tyre.casing_value) * rate;
         let v_max = self.v_table_max_mps;
         let (rrc, model, new_over_life, fallback) = self.rrc_table(tyre, load)?;
-        let cx = longitudinal_slip_stiffness_n(load, tyre.pressure_kpa, &tyre.slip_stiffness)?;
+        // The tyre's constants were checked when it was loaded (`Tyre::new`) and the axle
+        // loads when the mission was compiled; only the per-tyre load is checked here.
+        if !(load.is_finite() && load > 0.0) {
+            return Err(Error::invalid(
+                "load_n",
+                format!("the per-tyre load must be > 0 N, got {load}"),
+            ));
+        }
+        if !(0.0..=25.0).contains(&group_scrub_m2) {
+            return Err(Error::invalid(
+                "group_scrub_m2",
+                format!("must be between 0 and 25 m², got {group_scrub_m2}"),
+            ));
+        }
+        let cx =
+            longitudinal_slip_stiffness_unchecked(load, tyre.pressure_kpa, &tyre.slip_stiffness);
         let ca =
-            cornering_stiffness_n_per_rad(load, tyre.pressure_kpa, g.width_mm, &tyre.cornering)?;
-        let kz = vertical_stiffness_n_per_m(
+            cornering_stiffness_unchecked(load, tyre.pressure_kpa, g.width_mm, &tyre.cornering);
+        let kz = vertical_stiffness_unchecked(
             tyre.pressure_kpa,
             g.width_mm,
             g.diameter_mm,
             &tyre.vertical_stiffness,
-        )?;
-        let geom = TyreThermalGeometry::from_tyre_dimensions(
+        );
+        let geom = TyreThermalGeometry::from_tyre_dimensions_unchecked(
             g.diameter_mm,
             g.width_mm,
             g.rim_diameter_in,
-        )?;
+        );
         // The groove term uses the mean depth over the tyre's life, (new + minimum)/2, since
         // wear is reported as a life-average rate.
-        let wear = WearModel::new(
+        let wear = WearModel::new_unchecked(
             &tyre.wear,
             &tyre.temperature,
             &geom,
@@ -369,7 +385,7 @@ impl Compiled {
                 ambient_c: self.mission.ambient_temp_c,
                 group_scrub_m2,
             },
-        )?;
+        );
         let speed_terms = AxleSpeedTable::new(&rrc, &wear, v_max);
         let n = f64::from(n_tyres);
         let axle = PreparedAxle {

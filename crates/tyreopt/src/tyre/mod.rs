@@ -340,6 +340,20 @@ impl Tyre {
         spec.temperature.validate_at("temperature")?;
         crate::error::at("cornering", spec.cornering.validate())?;
         crate::error::at("friction", spec.friction.validate())?;
+        // The stiffness laws' and eq 27's inputs, checked here once (the evaluation path
+        // computes with them unchecked): the laws at the tyre's pressure and a unit load.
+        stiffness::longitudinal_slip_stiffness_n(1.0, spec.pressure_kpa, &spec.slip_stiffness)?;
+        stiffness::vertical_stiffness_n_per_m(
+            spec.pressure_kpa,
+            geometry.width_mm,
+            geometry.diameter_mm,
+            &spec.vertical_stiffness,
+        )?;
+        temperature::TyreThermalGeometry::from_tyre_dimensions(
+            geometry.diameter_mm,
+            geometry.width_mm,
+            geometry.rim_diameter_in,
+        )?;
         if let Some(c) = &spec.currency
             && (c.trim().is_empty() || c.len() > 8)
         {

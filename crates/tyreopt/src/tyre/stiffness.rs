@@ -64,8 +64,23 @@ pub fn vertical_stiffness_n_per_m(
         "vertical_stiffness.calibration_factor",
         params.calibration_factor,
     )?;
+    Ok(vertical_stiffness_unchecked(
+        pressure_kpa,
+        width_mm,
+        diameter_mm,
+        params,
+    ))
+}
+
+/// [`vertical_stiffness_n_per_m`] for checked inputs (the evaluation path).
+pub(crate) fn vertical_stiffness_unchecked(
+    pressure_kpa: f64,
+    width_mm: f64,
+    diameter_mm: f64,
+    params: &VerticalStiffnessParams,
+) -> f64 {
     let k_kgf_per_mm = 0.00028 * pressure_kpa * (width_mm * diameter_mm).sqrt() + 3.45;
-    Ok(k_kgf_per_mm * N_PER_M_PER_KGF_PER_MM * params.calibration_factor)
+    k_kgf_per_mm * N_PER_M_PER_KGF_PER_MM * params.calibration_factor
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -162,7 +177,8 @@ pub fn cornering_stiffness_n_per_rad(
     ))
 }
 
-fn cornering_stiffness_unchecked(
+/// [`cornering_stiffness_n_per_rad`] for checked inputs (the evaluation path).
+pub(crate) fn cornering_stiffness_unchecked(
     fz_n: f64,
     pressure_kpa: f64,
     width_mm: f64,
@@ -240,9 +256,22 @@ pub fn longitudinal_slip_stiffness_n(
     )?;
     check_positive("slip_stiffness.pressure_ref_kpa", params.pressure_ref_kpa)?;
     check_finite("slip_stiffness.pressure_exponent", params.pressure_exponent)?;
-    Ok(params.coefficient_per_unit_slip
+    Ok(longitudinal_slip_stiffness_unchecked(
+        fz_n,
+        pressure_kpa,
+        params,
+    ))
+}
+
+/// [`longitudinal_slip_stiffness_n`] for checked inputs (the evaluation path).
+pub(crate) fn longitudinal_slip_stiffness_unchecked(
+    fz_n: f64,
+    pressure_kpa: f64,
+    params: &SlipStiffnessParams,
+) -> f64 {
+    params.coefficient_per_unit_slip
         * fz_n
-        * (pressure_kpa / params.pressure_ref_kpa).powf(params.pressure_exponent))
+        * (pressure_kpa / params.pressure_ref_kpa).powf(params.pressure_exponent)
 }
 
 // ---------------------------------------------------------------------------------------------

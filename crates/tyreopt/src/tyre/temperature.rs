@@ -203,6 +203,20 @@ impl TyreThermalGeometry {
         })
     }
 
+    /// [`TyreThermalGeometry::from_tyre_dimensions`] for a resolved tyre's dimensions (checked
+    /// when the tyre was loaded: the evaluation path).
+    pub(crate) fn from_tyre_dimensions_unchecked(
+        outer_diameter_mm: f64,
+        section_width_mm: f64,
+        rim_diameter_in: f64,
+    ) -> Self {
+        Self {
+            outer_radius_m: outer_diameter_mm / 2000.0,
+            section_width_m: section_width_mm / 1000.0,
+            rim_radius_m: rim_diameter_in * M_PER_INCH / 2.0,
+        }
+    }
+
     /// The bracket of eq 27's denominator, `2dc + 0.4(d²−r²) + 0.4(d²+dr+r²) − 0.6r(d+r)` \[m²\]
     /// (exactly as printed; π times it is the heat-transfer area in our reading).
     pub fn eq27_area_term_m2(&self) -> f64 {
@@ -324,9 +338,19 @@ impl SurfaceTemperatureModel {
     ) -> Result<Self> {
         params.validate()?;
         check_operating_point(load_n, pressure_kpa)?;
-        Ok(Self {
+        Ok(Self::new_unchecked(params, geometry, load_n, pressure_kpa))
+    }
+
+    /// [`SurfaceTemperatureModel::new`] for checked inputs (the evaluation path).
+    pub(crate) fn new_unchecked(
+        params: &TemperatureParams,
+        geometry: &TyreThermalGeometry,
+        load_n: f64,
+        pressure_kpa: f64,
+    ) -> Self {
+        Self {
             rise_coefficient: rise_per_speed_power(params, geometry, load_n, pressure_kpa),
-        })
+        }
     }
 
     /// T_s − T∞ \[K\] at `speed_mps` [m/s] (negative speeds are treated as 0; not validated).

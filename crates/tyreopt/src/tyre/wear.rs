@@ -345,14 +345,31 @@ impl WearModel {
         check_range("toe_deg", op.toe_deg, -2.0, 2.0)?;
         check_range("ambient_c", op.ambient_c, -60.0, 60.0)?;
         check_range("group_scrub_m2", op.group_scrub_m2, 0.0, 25.0)?;
-        let temperature =
-            SurfaceTemperatureModel::new(temperature, geometry, op.load_n, op.pressure_kpa)?;
+        SurfaceTemperatureModel::new(temperature, geometry, op.load_n, op.pressure_kpa)?;
+        Ok(Self::new_unchecked(params, temperature, geometry, op))
+    }
+
+    /// [`WearModel::new`] for parameters and an operating point built from validated specs
+    /// (the evaluation path: the tyre's constants were checked when it was loaded, the loads,
+    /// stiffnesses and toe come from checked specs), so nothing is checked again.
+    pub(crate) fn new_unchecked(
+        params: &WearParams,
+        temperature: &TemperatureParams,
+        geometry: &TyreThermalGeometry,
+        op: &WearOperatingPoint,
+    ) -> Self {
+        let temperature = SurfaceTemperatureModel::new_unchecked(
+            temperature,
+            geometry,
+            op.load_n,
+            op.pressure_kpa,
+        );
         let reference_offset = match params.reference_temperature_c {
             None => 0.0,
             Some(t0) => op.ambient_c - t0,
         };
         let toe = toe_slip(op.toe_deg);
-        Ok(Self {
+        Self {
             k_mm_per_j: params.wear_constant_k_nm_per_j * 1.0e-6,
             alpha_per_k: params.temperature_coefficient_per_k,
             base_factor: 1.0
@@ -365,7 +382,7 @@ impl WearModel {
             scrub_m2: op.group_scrub_m2,
             ambient_c: op.ambient_c,
             temperature,
-        })
+        }
     }
 
     /// Wear rate, surface temperature and combined slip at one step: `speed_mps` [m/s] ≥ 0,

@@ -338,14 +338,31 @@ impl LinearModel {
         // a chain model is solved by elimination down the chain, anything else (or a tiny
         // pivot) by the pivoted dense solve
         let chain = self.chain();
+        let nf = grid.f_hz.len();
+        // A chain is solved four frequencies at a time (independent solves side by side, so
+        // their serial eliminations overlap; the same operations per frequency, so the same
+        // values as one at a time); the rest, and a block with a tiny pivot, one at a time.
+        let mut h_blk = [None; 4];
         let mut sum = 0.0;
-        for i in 0..grid.f_hz.len() {
+        for i in 0..nf {
             let f = grid.f_hz[i];
             let w = 2.0 * PI * f;
-            let h = match chain.as_ref().and_then(|ch| self.chain_response(ch, w)) {
-                Some(x) => x * (-(w * w)),
-                None => self.acceleration_transfer(w, speed_mps)?,
-            };
+            if i % 4 == 0 {
+                h_blk = match (&chain, grid.f_hz.get(i..i + 4)) {
+                    (Some(ch), Some(fs)) => {
+                        let ws = [0, 1, 2, 3].map(|k| 2.0 * PI * fs[k]);
+                        self.chain_response4(ch, ws)
+                            .map_or([None; 4], |x| x.map(Some))
+                    }
+                    _ => [None; 4],
+                };
+            }
+            let cached = h_blk[i % 4];
+            let h =
+                match cached.or_else(|| chain.as_ref().and_then(|ch| self.chain_response(ch, w))) {
+                    Some(x) => x * (-(w * w)),
+                    None => self.acceleration_transfer(w, speed_mps)?,
+                };
             let w2 = if weighted { grid.wk2[i] } else { 1.0 };
             sum += grid.weight[i] * h.norm_sqr() * w2 * road.temporal_psd_m2_per_hz(f, speed_mps);
         }
@@ -436,6 +453,87 @@ impl LinearModel {
             x = (b[k] - e[k] * x) * inv_p[k];
             if k == self.output {
                 out = x;
+            }
+        }
+        Some(out)
+    }
+}
+
+impl LinearModel {
+    /// [`LinearModel::chain_response`] at four angular frequencies at once, lane by lane the
+    /// same operations (so the same values); `None` if any lane meets a tiny pivot.
+    fn chain_response4(&self, ch: &Chain, w: [f64; 4]) -> Option<[Complex64; 4]> {
+        type L = [f64; 4];
+        let z = [0.0f64; 4];
+        let n = self.n;
+        let w2: L = w.map(|x| x * x);
+        let mut scale = z;
+        let (mut d_re, mut d_im) = ([z; MAX_DOF], [z; MAX_DOF]);
+        let (mut e_re, mut e_im) = ([z; MAX_DOF], [z; MAX_DOF]);
+        for i in 0..n {
+            for l in 0..4 {
+                let re = self.k[i][i] - w2[l] * self.mass[i];
+                let im = w[l] * self.c[i][i];
+                d_re[i][l] = re;
+                d_im[i][l] = im;
+                scale[l] = scale[l].max(re.abs() + im.abs());
+                if i + 1 < n {
+                    let (re, im) = (self.k[i][i + 1], w[l] * self.c[i][i + 1]);
+                    e_re[i][l] = re;
+                    e_im[i][l] = im;
+                    scale[l] = scale[l].max(re.abs() + im.abs());
+                }
+            }
+        }
+        let tiny2: L = scale.map(|x| (1e-13 * x) * (1e-13 * x));
+        let (mut b_re, mut b_im) = ([z; MAX_DOF], [z; MAX_DOF]);
+        let dof = ch.input.dof;
+        for l in 0..4 {
+            b_re[dof][l] = ch.input.k_n_per_m;
+            b_im[dof][l] = w[l] * ch.input.c_ns_per_m;
+        }
+        let (mut ip_re, mut ip_im) = ([z; MAX_DOF], [z; MAX_DOF]);
+        let (mut p_re, mut p_im) = (d_re[0], d_im[0]);
+        for k in 0..n {
+            for l in 0..4 {
+                if k > 0 {
+                    // l = e·inv_p; p = d − l·e; b −= l·b (complex, as Complex64 multiplies)
+                    let (er, ei) = (e_re[k - 1][l], e_im[k - 1][l]);
+                    let (qr, qi) = (ip_re[k - 1][l], ip_im[k - 1][l]);
+                    let (lr, li) = (er * qr - ei * qi, er * qi + ei * qr);
+                    p_re[l] = d_re[k][l] - (lr * er - li * ei);
+                    p_im[l] = d_im[k][l] - (lr * ei + li * er);
+                    let (br, bi) = (b_re[k - 1][l], b_im[k - 1][l]);
+                    b_re[k][l] -= lr * br - li * bi;
+                    b_im[k][l] -= lr * bi + li * br;
+                }
+                let m2 = p_re[l] * p_re[l] + p_im[l] * p_im[l];
+                if m2.partial_cmp(&tiny2[l]) != Some(std::cmp::Ordering::Greater) {
+                    return None;
+                }
+                let s = 1.0 / m2;
+                ip_re[k][l] = p_re[l] * s;
+                ip_im[k][l] = -p_im[l] * s;
+            }
+        }
+        let mut out = [Complex64::new(0.0, 0.0); 4];
+        for (l, o) in out.iter_mut().enumerate() {
+            let mul = |ar: f64, ai: f64, br: f64, bi: f64| (ar * br - ai * bi, ar * bi + ai * br);
+            let (mut xr, mut xi) = mul(
+                b_re[n - 1][l],
+                b_im[n - 1][l],
+                ip_re[n - 1][l],
+                ip_im[n - 1][l],
+            );
+            if self.output == n - 1 {
+                *o = Complex64::new(xr, xi);
+            }
+            for k in (0..n - 1).rev() {
+                let (tr, ti) = mul(e_re[k][l], e_im[k][l], xr, xi);
+                (xr, xi) = mul(b_re[k][l] - tr, b_im[k][l] - ti, ip_re[k][l], ip_im[k][l]);
+                if k == self.output {
+                    *o = Complex64::new(xr, xi);
+                }
             }
         }
         Some(out)
@@ -685,6 +783,39 @@ mod tests {
                 let h = lin.chain_response(&lin.chain().unwrap(), w).unwrap() * (-(w * w));
                 let d = lin.acceleration_transfer(w, 1.0).unwrap();
                 assert!((h - d).norm() <= 1e-13 * d.norm(), "{f} {h} {d}");
+            }
+        }
+    }
+    #[test]
+    fn four_at_once_equals_one_at_a_time_bit_for_bit() {
+        use crate::constraints::ride::{RideModel, RideSettings, tests::quarter};
+        let g = RideSettings::default().grid().unwrap();
+        for (frame, tyre_k) in [(3_600.0, 1.4e6), (500.0, 4.0e5), (9_000.0, 3.0e6)] {
+            let m: RideModel = quarter(frame, tyre_k);
+            let lin = m.linear_model().unwrap();
+            let ch = lin.chain().unwrap();
+            for fs in g.f_hz.chunks_exact(4) {
+                let ws = [0, 1, 2, 3].map(|k| 2.0 * PI * fs[k]);
+                let four = lin.chain_response4(&ch, ws).unwrap();
+                for k in 0..4 {
+                    assert_eq!(
+                        four[k],
+                        lin.chain_response(&ch, ws[k]).unwrap(),
+                        "{}",
+                        fs[k]
+                    );
+                }
+            }
+            // the two-DOF quarter car too, and its output at the other end of the chain
+            let mut q = quarter_car(400.0, 50.0, 2e4, 1.5e3, 2e5);
+            let chq = q.chain().unwrap();
+            for out in [0, 1] {
+                q.output = out;
+                let ws = [3.0, 20.0, 60.0, 400.0];
+                let four = q.chain_response4(&chq, ws).unwrap();
+                for k in 0..4 {
+                    assert_eq!(four[k], q.chain_response(&chq, ws[k]).unwrap());
+                }
             }
         }
     }
