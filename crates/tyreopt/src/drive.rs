@@ -531,11 +531,11 @@ fn quiet_loop<const TRAILER: bool>(
     let (st_f, st_r) = (&fit.front.speed_terms, &fit.rear.speed_terms);
     // without a trailer its slot reads the front's table (never used)
     let st_t = trailer.map_or(st_f, |t| &t.speed_terms);
-    // longitudinal wear per cell = K·factor · c·F_axle²·ds with c = 1/(n²·C_x) (a tyre's
-    // C_x·s_x², s_x = F_axle/(n·C_x))
+    // longitudinal wear per cell = K·factor · c·F_axle²·ds with c = 1/(n²·C_x): a tyre's
+    // slip energy (F_axle/n)²/C_x
     let c_long = |a: &AxleTyres| {
         let inv_n = 1.0 / f64::from(a.n_tyres);
-        a.wear.longitudinal_energy_n(inv_n)
+        inv_n * inv_n * a.wear.longitudinal_energy_per_force_sq()
     };
     let (cl_f, cl_r) = (c_long(&fit.front), c_long(&fit.rear));
     let cl_t = trailer.map_or(0.0, c_long);

@@ -440,12 +440,11 @@ impl WearModel {
         (k_factor_mm_per_j * energy_n, self.ambient_c + rise_k)
     }
 
-    /// The slip energy per metre \[N\] of a longitudinal force \[N\] alone, C_x·s_x² with
-    /// s_x = F_x/C_x (the longitudinal part of [`WearModel::wear_and_temperature`]'s energy).
-    #[inline(always)]
-    pub fn longitudinal_energy_n(&self, f_x_n: f64) -> f64 {
-        let s_x = f_x_n / self.c_x_n;
-        self.c_x_n * s_x * s_x
+    /// The longitudinal part of [`WearModel::wear_and_temperature`]'s slip energy per metre
+    /// per squared force, C_x·s_x²/F_x² = 1/C_x \[1/N\] (s_x = F_x/C_x): the energy of a
+    /// tyre's force F_x \[N\] is F_x² times this.
+    pub fn longitudinal_energy_per_force_sq(&self) -> f64 {
+        1.0 / self.c_x_n
     }
 
     /// The lateral slip energy per metre as a polynomial in speed v \[m/s\] and curvature κ
