@@ -11,6 +11,7 @@ Times are wall-clock on whatever machine runs it; on a shared machine compare th
 from __future__ import annotations
 
 import argparse
+import copy
 import statistics
 import time
 
@@ -55,14 +56,25 @@ def overhead(n: int, tmp: str) -> dict[str, float]:
             "LongHaul": _overhead_of("LongHaul step_m=200", n, {"step_m": 200.0})}
 
 
-def scenarios(n: int) -> list[dict]:
+def scenarios(n: int, fresh: bool = False) -> list[dict]:
+    """``n`` scenarios cycling through 3 tyres x 37 pressures, 5 payloads and the 2 default
+    missions, as a study built from lists is: the scenarios share the tyre variants' and the
+    missions' dict objects. ``fresh``: every scenario its own copies instead (the costliest
+    case for reading and sending them)."""
     tyres = tyreopt.default_tyres()
+    missions = tyreopt.default_missions()
+    variants: dict[tuple[int, int], dict] = {}
     out = []
     for i in range(n):
-        t = dict(tyres[i % 3])
-        t["pressure_kpa"] = 700.0 + (i % 37) * 5.0
+        key = (i % 3, i % 37)
+        t = variants.get(key)
+        if t is None or fresh:
+            t = dict(tyres[key[0]])
+            t["pressure_kpa"] = 700.0 + key[1] * 5.0
+            variants[key] = t
+        m = missions[(i // 5) % 2]
         out.append({"tyre": t, "payload_kg": 2000.0 * (i % 5), "step_m": 200.0,
-                    "mission": tyreopt.default_missions()[(i // 5) % 2]})
+                    "mission": copy.deepcopy(m) if fresh else m})
     return out
 
 
@@ -110,7 +122,7 @@ def threads(n: int) -> dict[str, float]:
     return {"ratio": out[1] / out[2], "share": s, "bound": 1 / (s + (1 - s) / 2)}
 
 
-def _phases(client, sc: list[dict], chunk: int, idle: float) -> dict[str, float]:
+def _phases(client, sc: list[dict], chunk: int | None, idle: float) -> dict[str, float]:
     """One run of tyreopt.dask.evaluate_many, its time line from the task stream (the
     workers' clocks are this machine's): `head`, from the call to the first task's start
     (the client prepares and submits the chunks); `tail`, from the last task's end to the
@@ -134,43 +146,58 @@ def _workers_cpu(client) -> float:
     return sum(client.run(time.process_time).values())
 
 
-def dask(n: int, chunk: int, reps: int) -> dict:
-    """Dask on a 1-worker and a 2-worker LocalCluster (one thread per worker process, both
-    clusters up together), the runs alternating 1, 2, 1, 2, ... so that each pair sees the
-    same machine load; the speed-up is the median of the pairs' ratios.
+def _warm(sc: list[dict]) -> int:
+    return len(tyreopt.evaluate_many(sc, threads=1))
+
+
+def _cluster(w: int):
+    import distributed
+
+    return distributed.LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
+                                    dashboard_address=None)
+
+
+def dask(n: int, chunk: int | None, reps: int) -> dict:
+    """Dask on a 1-worker and a 2-worker LocalCluster (one thread per worker process), the
+    runs alternating 1, 2, 1, 2, ... so that each pair sees about the same machine load; the
+    speed-up is the median of the pairs' ratios. Each run has its cluster to itself: the
+    cluster is started, warmed (every worker has compiled both missions and fitted the
+    tyres' surrogates once, as in any long study) and closed around it, so an idle second
+    cluster (its scheduler in this process, its worker processes) takes no CPU from it.
 
     What bounds the speed-up is the client-side cost: the CPU time of this process during a
     run (preparing and submitting the chunks, LocalCluster's scheduler, receiving the reports)
     against the workers' CPU time (their processes', over the run). CPU times hardly change
     with the machine's load, wall times do; counting all of the client's CPU time as serial
     (pessimistic: most of it overlaps the workers'), 2 workers can be at most
-    (C + W) / (C + W / 2) times faster than 1. C is net of what this process spends with
-    both clusters idle (their schedulers' and clients' periodic work, per second of wall
-    time, measured first), which is not a cost of the study."""
+    (C + W) / (C + W / 2) times faster than 1. C is net of what this process spends with the
+    cluster idle (its scheduler's and client's periodic work, per second of wall time,
+    measured just before), which is not a cost of the study."""
     import distributed
     import tyreopt.dask as tdask
 
     sc = scenarios(n)
     ref = [r.to_json(False) for r in tyreopt.evaluate_many(sc)]
     med = statistics.median
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as c1, \
-            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                     dashboard_address=None) as c2, \
-            distributed.Client(c1, set_as_default=False) as k1, \
-            distributed.Client(c2, set_as_default=False) as k2:
-        clients = {1: k1, 2: k2}
-        for w, k in clients.items():
-            tdask.evaluate_many(k, sc[: chunk * w], chunk_size=chunk)  # warm the workers
-        p0, t0 = time.process_time(), time.perf_counter()
-        time.sleep(2.0)
-        idle = (time.process_time() - p0) / (time.perf_counter() - t0)
-        print(f"dask: this process with both clusters idle: {idle:.3f} s of CPU per s")
-        wall: dict[int, list[float]] = {1: [], 2: []}
-        cpu: dict[int, list[float]] = {1: [], 2: []}
-        wcpu: dict[int, list[float]] = {1: [], 2: []}
-        for _ in range(reps):
-            for w, k in clients.items():
+    wall: dict[int, list[float]] = {1: [], 2: []}
+    cpu: dict[int, list[float]] = {1: [], 2: []}
+    wcpu: dict[int, list[float]] = {1: [], 2: []}
+    idles: dict[int, list[float]] = {1: [], 2: []}
+    ph: dict[int, dict[str, float]] = {}
+    for rep in range(reps):
+        for w in (1, 2):
+            with _cluster(w) as cl, distributed.Client(cl, set_as_default=False) as k:
+                k.wait_for_workers(w)
+                # warm: every worker evaluates the first 250 scenarios (all 111 tyre variants,
+                # both missions, all payloads)
+                k.run(_warm, sc[:250])
+                if rep == 0 and w == 2:
+                    print(f"dask: chunk size {chunk or tdask.auto_chunk_size(k, n)} on 2 "
+                          f"workers{'' if chunk else ' (automatic)'}")
+                p0, t0 = time.process_time(), time.perf_counter()
+                time.sleep(0.5)
+                idle = (time.process_time() - p0) / (time.perf_counter() - t0)
+                idles[w].append(idle)
                 w0 = _workers_cpu(k)
                 t0, p0 = time.perf_counter(), time.process_time()
                 out = tdask.evaluate_many(k, sc, chunk_size=chunk)
@@ -179,16 +206,19 @@ def dask(n: int, chunk: int, reps: int) -> dict:
                 wcpu[w].append(_workers_cpu(k) - w0)
                 assert [r.to_json(False) for r in out] == ref, "Dask results differ"
                 del out
-        ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
-        share = {w: med(c / (c + x) for c, x in zip(cpu[w], wcpu[w])) for w in (1, 2)}
-        for w in (1, 2):
-            print(f"dask, {n} evaluations, {w} worker(s), {reps} runs: median {med(wall[w]):.2f} s "
-                  f"({n/med(wall[w]):.0f}/s; min {min(wall[w]):.2f}, max {max(wall[w]):.2f}); "
-                  f"CPU time: client {med(cpu[w]):.3f} s (net of idle), workers {med(wcpu[w]):.2f} s "
-                  f"(client share {share[w]:.1%})")
-        print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
-              f"{', '.join(f'{r:.2f}' for r in ratios)}; results identical to in-process)")
-        ph = {w: _phases(k, sc, chunk, idle) for w, k in clients.items()}
+                if rep == reps - 1:
+                    ph[w] = _phases(k, sc, chunk, idle)
+    ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
+    share = {w: med(c / (c + x) for c, x in zip(cpu[w], wcpu[w])) for w in (1, 2)}
+    print(f"dask: this process with the cluster idle: {med(idles[1]):.3f} (1 worker), "
+          f"{med(idles[2]):.3f} (2 workers) s of CPU per s")
+    for w in (1, 2):
+        print(f"dask, {n} evaluations, {w} worker(s), {reps} runs: median {med(wall[w]):.2f} s "
+              f"({n/med(wall[w]):.0f}/s; min {min(wall[w]):.2f}, max {max(wall[w]):.2f}); "
+              f"CPU time: client {med(cpu[w]):.3f} s (net of idle), workers {med(wcpu[w]):.2f} s "
+              f"(client share {share[w]:.1%})")
+    print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)}; results identical to in-process)")
     for w, p in ph.items():
         print(f"  one more run, {w} worker(s), from the task stream: {p['total']:.2f} s; before "
               f"the first task {p['head']:.3f} s, after the last {p['tail']:.3f} s; the "
@@ -206,7 +236,8 @@ def main() -> None:
     ap.add_argument("--calls", type=int, default=2000)
     ap.add_argument("--many-n", type=int, default=2000)
     ap.add_argument("--dask-n", type=int, default=10000)
-    ap.add_argument("--chunk", type=int, default=250)
+    ap.add_argument("--chunk", type=int, default=None,
+                    help="scenarios per Dask task (default: tyreopt.dask's automatic size)")
     ap.add_argument("--reps", type=int, default=5, help="Dask runs per cluster size")
     a = ap.parse_args()
     if _native._debug_build:
@@ -227,7 +258,7 @@ def main() -> None:
     print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): {thr['ratio']:.2f}x "
           f"(serial share {thr['share']:.1%} of the CPU time, bounding it at "
           f"{thr['bound']:.2f}x)")
-    print(f"  Dask 1 -> 2 workers ({a.dask_n} evaluations, chunk {a.chunk}): median "
+    print(f"  Dask 1 -> 2 workers ({a.dask_n} evaluations, chunk {a.chunk or 'auto'}): median "
           f"{d['ratio']:.2f}x over {d['reps']} pairs (min {d['ratio_min']:.2f}, max "
           f"{d['ratio_max']:.2f}); {d['t1']:.2f} s -> {d['t2']:.2f} s")
     print(f"  Dask client-side cost: {d['share_1']:.1%} (1 worker) / {d['share_2']:.1%} "

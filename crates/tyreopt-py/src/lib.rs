@@ -22,16 +22,17 @@ use tyreopt::study::sweep::{self as sweep_study, SweepParam};
 use tyreopt::{Compiled, Fitment, FitmentSpec, Report, Scenario, TyreSpec};
 
 mod opts;
+mod packed;
 use opts::{Opts, Source, SpecCache, invalid};
 
 pyo3::create_exception!(
-    _native,
+    tyreopt._native,
     InputError,
     PyValueError,
     "Bad input: the CLI's one-line message naming the file, line or key and what is allowed."
 );
 pyo3::create_exception!(
-    _native,
+    tyreopt._native,
     ModelError,
     PyRuntimeError,
     "A numerical failure of the model (not the input's fault)."
@@ -115,28 +116,24 @@ fn run_detached<T: Send, F: FnOnce() -> Res<T> + Send>(
     Ok(r?)
 }
 
-/// A report's compact JSON text: a slice of a shared buffer (a whole chunk of reports that
-/// arrived together, or one unpickled report).
+/// How a received report is held until it is decoded.
 #[derive(Clone)]
-struct Text {
-    buf: Arc<str>,
-    start: usize,
-    end: usize,
-}
-
-impl Text {
-    fn as_str(&self) -> &str {
-        &self.buf[self.start..self.end]
-    }
+enum Received {
+    /// Computed here: nothing but the decoded value.
+    None,
+    /// Its compact JSON text (one unpickled report).
+    Text(Arc<str>),
+    /// Report `.1` of a packed chunk (from a Dask worker, or a pickled list).
+    Packed(Arc<packed::Packed>, usize),
 }
 
 /// One evaluation report (the library's `Report`). Either computed here, or received as its
-/// compact JSON text (unpickled, or one of a chunk from a Dask worker) and decoded on first
-/// use: `to_json()` of a received report is its text as received, without decoding.
+/// compact JSON text or in a packed chunk (unpickled, or from a Dask worker) and decoded on
+/// first use: `to_json()` of a received report is its text as computed, without decoding.
 #[pyclass(module = "tyreopt._native", name = "NativeReport", frozen)]
 struct NativeReport {
     report: OnceLock<std::result::Result<Arc<Report>, String>>,
-    text: Option<Text>,
+    received: Received,
 }
 
 impl NativeReport {
@@ -146,8 +143,12 @@ impl NativeReport {
             Some(r) => r,
             None => py.detach(|| {
                 self.report.get_or_init(|| {
-                    let text = self.text.as_ref().map_or("", Text::as_str);
-                    serde_json::from_str::<Report>(text)
+                    let text = match &self.received {
+                        Received::None => std::borrow::Cow::Borrowed(""),
+                        Received::Text(t) => std::borrow::Cow::Borrowed(&**t),
+                        Received::Packed(p, i) => std::borrow::Cow::Owned(p.text(*i)?),
+                    };
+                    serde_json::from_str::<Report>(&text)
                         .map(Arc::new)
                         .map_err(|e| format!("report JSON: {e}"))
                 })
@@ -157,8 +158,16 @@ impl NativeReport {
     }
 
     fn compact_json(&self, py: Python<'_>) -> PyResult<std::borrow::Cow<'_, str>> {
-        if let Some(t) = &self.text {
-            return Ok(t.as_str().into());
+        match &self.received {
+            Received::None => {}
+            Received::Text(t) => return Ok((&**t).into()),
+            Received::Packed(p, i) => {
+                let (p, i) = (p.clone(), *i);
+                return py
+                    .detach(move || p.text(i))
+                    .map(Into::into)
+                    .map_err(InputError::new_err);
+            }
         }
         let r = self.get(py)?;
         py.detach(move || serde_json::to_string(&*r))
@@ -204,14 +213,14 @@ impl NativeReport {
 fn native(r: Report) -> NativeReport {
     NativeReport {
         report: OnceLock::from(Ok(Arc::new(r))),
-        text: None,
+        received: Received::None,
     }
 }
 
-fn received(text: Text) -> NativeReport {
+fn received(r: Received) -> NativeReport {
     NativeReport {
         report: OnceLock::new(),
-        text: Some(text),
+        received: r,
     }
 }
 
@@ -219,85 +228,127 @@ fn received(text: Text) -> NativeReport {
 /// raises then (`InputError`, "report JSON: ...").
 #[pyfunction]
 fn report_from_json(text: String) -> NativeReport {
-    let end = text.len();
-    received(Text {
-        buf: Arc::from(text),
-        start: 0,
-        end,
-    })
+    received(Received::Text(Arc::from(text)))
 }
 
-/// The first line of a chunk of reports as `pack_reports` writes it.
-const PACK_HEADER: &str = "tyreopt-reports-v1";
-
-/// Many reports as one bytes object: a header line, then each report's compact JSON text on
-/// its own line (JSON text has no raw newline). The serialising runs without the GIL.
+/// Many reports as one compact bytes object (module `packed`: each report's JSON text with
+/// its numbers as 8-byte values, the texts' shared parts once), without the GIL. The reports
+/// of one received chunk, all and in order, are its bytes as received.
 #[pyfunction]
 fn pack_reports<'py>(
     py: Python<'py>,
     reports: Vec<Bound<'py, NativeReport>>,
 ) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
-    // Each report's text as received, else its decoded value to serialise.
+    // Each report as received, else its decoded value to serialise.
     let items = reports
         .iter()
         .map(|r| {
             let r = r.get();
-            Ok(match &r.text {
-                Some(t) => Ok(t.clone()),
-                None => Err(r.get(py)?),
+            Ok(match &r.received {
+                Received::None => Err(r.get(py)?),
+                other => Ok(other.clone()),
             })
         })
-        .collect::<PyResult<Vec<std::result::Result<Text, Arc<Report>>>>>()?;
-    let buf = py.detach(move || -> std::result::Result<Vec<u8>, serde_json::Error> {
-        let mut buf = Vec::with_capacity(PACK_HEADER.len() + 6000 * items.len());
-        buf.extend_from_slice(PACK_HEADER.as_bytes());
-        for it in &items {
-            buf.push(b'\n');
-            match it {
-                Ok(t) => buf.extend_from_slice(t.as_str().as_bytes()),
-                Err(r) => serde_json::to_writer(&mut buf, &**r)?,
+        .collect::<PyResult<Vec<std::result::Result<Received, Arc<Report>>>>>()?;
+    let buf = py.detach(move || -> std::result::Result<Vec<u8>, String> {
+        if let Some(Ok(Received::Packed(p, _))) = items.first() {
+            let whole = items.len() == p.len()
+                && items.iter().enumerate().all(|(k, it)| {
+                    matches!(it, Ok(Received::Packed(q, i)) if Arc::ptr_eq(p, q) && *i == k)
+                });
+            if whole {
+                return Ok(p.raw().to_vec());
             }
         }
-        Ok(buf)
+        let mut w = packed::Packer::default();
+        for it in &items {
+            match it {
+                Err(r) => w.push_value(&**r)?,
+                Ok(Received::Text(t)) => w.push_text(t)?,
+                Ok(Received::Packed(p, i)) => w.push_packed(p, *i),
+                Ok(Received::None) => {}
+            }
+        }
+        w.finish()
     });
-    let buf = buf.map_err(|e| ModelError::new_err(e.to_string()))?;
+    let buf = buf.map_err(|e| {
+        if e.starts_with("report JSON") {
+            InputError::new_err(e)
+        } else {
+            ModelError::new_err(e)
+        }
+    })?;
     Ok(pyo3::types::PyBytes::new(py, &buf))
 }
 
 /// The reports of a `pack_reports` bytes object, in order; each is decoded on first use.
 #[pyfunction]
 fn unpack_reports(py: Python<'_>, blob: &[u8]) -> PyResult<Vec<NativeReport>> {
-    // The bytes object is immutable and alive for the call: read in place (one copy, into
-    // the reports' shared text).
-    let spans = py.detach(move || -> std::result::Result<_, String> {
-        let text = std::str::from_utf8(blob).map_err(|e| format!("packed reports: {e}"))?;
-        let body = text
-            .strip_prefix(PACK_HEADER)
-            .ok_or("packed reports: not a pack_reports blob (no header line)")?;
-        let mut spans = Vec::new();
-        if !body.is_empty() {
-            let lines = body
-                .strip_prefix('\n')
-                .ok_or("packed reports: no newline after the header")?;
-            let mut start = PACK_HEADER.len() + 1;
-            for line in lines.split('\n') {
-                spans.push((start, start + line.len()));
-                start += line.len() + 1;
+    // The bytes object is immutable and alive for the call: read in place (one copy, kept
+    // by the reports).
+    let p = py
+        .detach(move || packed::Packed::decode(blob.to_vec()))
+        .map_err(InputError::new_err)?;
+    let p = Arc::new(p);
+    Ok((0..p.len())
+        .map(|i| received(Received::Packed(p.clone(), i)))
+        .collect())
+}
+
+/// For `tyreopt.dask`: each scenario's class, numbered in order of first appearance, such
+/// that scenarios of one class have the same options outside `fitment` (the compile part):
+/// the same keys in the same order, with values equal by exact type and value for `None`,
+/// `bool`, `int`, `float` (by its bits: -0.0 is not 0.0) and `str`, and by identity for
+/// anything else. Classes come from a 64-bit hash of that sequence, so two different compile
+/// parts could (with a chance of about n²/2⁶⁴) share one; the classes only decide how a study
+/// is cut into chunks, never what a scenario computes. A non-dict scenario is an input error
+/// naming its index.
+#[pyfunction]
+fn _compile_classes(scenarios: &Bound<'_, PyList>, fitment: Vec<String>) -> PyResult<Vec<usize>> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+    use std::hash::{Hash, Hasher};
+    let mut classes: HashMap<u64, usize> = HashMap::new();
+    let mut out = Vec::with_capacity(scenarios.len());
+    for (i, s) in scenarios.iter().enumerate() {
+        let d = s.cast::<PyDict>().map_err(|_| {
+            InputError::new_err(format!(
+                "scenarios[{i}]: must be a dict of evaluate options"
+            ))
+        })?;
+        let mut h = std::hash::DefaultHasher::new();
+        for (k, v) in d.iter() {
+            match k.cast_exact::<PyString>() {
+                Ok(k) => {
+                    let k = k.to_str()?;
+                    if fitment.iter().any(|f| f == k) {
+                        continue;
+                    }
+                    (0u8, k).hash(&mut h);
+                }
+                Err(_) => (1u8, k.as_ptr() as usize).hash(&mut h),
+            }
+            if v.is_none() {
+                2u8.hash(&mut h);
+            } else if let Ok(b) = v.cast_exact::<PyBool>() {
+                (3u8, b.is_true()).hash(&mut h);
+            } else if let Ok(f) = v.cast_exact::<PyFloat>() {
+                (4u8, f.value().to_bits()).hash(&mut h);
+            } else if let Some(n) = v
+                .cast_exact::<PyInt>()
+                .ok()
+                .and_then(|n| n.extract::<i64>().ok())
+            {
+                (5u8, n).hash(&mut h);
+            } else if let Ok(t) = v.cast_exact::<PyString>() {
+                (6u8, t.to_str()?).hash(&mut h);
+            } else {
+                (7u8, v.as_ptr() as usize).hash(&mut h);
             }
         }
-        Ok((Arc::<str>::from(text), spans))
-    });
-    let (buf, spans) = spans.map_err(InputError::new_err)?;
-    Ok(spans
-        .into_iter()
-        .map(|(start, end)| {
-            received(Text {
-                buf: buf.clone(),
-                start,
-                end,
-            })
-        })
-        .collect())
+        let n = classes.len();
+        out.push(*classes.entry(h.finish()).or_insert(n));
+    }
+    Ok(out)
 }
 
 /// The one scenario of `tyreopt evaluate`, evaluated with the process-wide loader.
@@ -1295,6 +1346,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compile, m)?)?;
     m.add_function(wrap_pyfunction!(report_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(pack_reports, m)?)?;
+    m.add_function(wrap_pyfunction!(_compile_classes, m)?)?;
     m.add_function(wrap_pyfunction!(unpack_reports, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(option_names, m)?)?;

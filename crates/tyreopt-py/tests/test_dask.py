@@ -140,6 +140,44 @@ def test_dask_fleet_equals_fleet(client, small_catalogue):
     assert str(local.value).startswith("fleet missions' economics.currency:")
 
 
+def test_automatic_chunks_and_error_indices(client):
+    """Without chunk_size, about 4 chunks per worker thread, 64..1000 scenarios each; the
+    results are those in-process. An input error in a chunk names the scenario's index in the
+    study, as in-process."""
+    assert tdask.auto_chunk_size(client, 30) == 64
+    assert tdask.auto_chunk_size(client, 2000) == 250  # 2 threads
+    assert tdask.auto_chunk_size(client, 100_000) == 1000
+    sc = scenarios(130, step_m=200)
+    assert texts(tdask.evaluate_many(client, sc)) == texts(tyreopt.evaluate_many(sc))
+    bad = scenarios(12, step_m=200)
+    bad[7] = dict(bad[7], payload_kg=-5.0)
+    with pytest.raises(tyreopt.InputError) as local:
+        tyreopt.evaluate_many(bad)
+    for group in (True, False):
+        with pytest.raises(tyreopt.InputError) as remote:
+            tdask.evaluate_many(client, bad, chunk_size=3, group=group)
+        assert str(remote.value) == str(local.value)
+    assert str(local.value).startswith("scenarios[7]: ")
+
+
+def test_grouping_by_compile_part():
+    """Scenarios with the same truck and mission go into the same chunks whether they share
+    the dict objects or hold equal copies; equal-looking values of other types or signs are
+    other compile parts; the order within a group is the input order."""
+    m = tyreopt.default_missions()
+    t = tyreopt.default_tyres()
+    sc = [{"tyre": t[0], "mission": m[0]}, {"tyre": t[1], "mission": m[1]},
+          {"tyre": t[2], "mission": json.loads(json.dumps(m[0]))},  # an equal copy
+          {"tyre": t[0], "mission": m[1], "payload_kg": 0.0},
+          {"tyre": t[1], "mission": m[1], "payload_kg": -0.0},
+          {"tyre": t[2], "mission": m[1], "payload_kg": 0},
+          {"tyre": t[0], "mission": m[1], "payload_kg": 0.0},
+          {"tyre": t[1], "mission": m[0]}]
+    assert tdask._grouped(sc) == [0, 2, 7, 1, 3, 6, 4, 5]
+    with pytest.raises(tyreopt.InputError, match=r"scenarios\[1\]: must be a dict"):
+        tdask._grouped([sc[0], "LongHaul"])
+
+
 def test_chunk_size_checked(client):
     with pytest.raises(ValueError, match="chunk_size"):
         tdask.evaluate_many(client, scenarios(2, 200), chunk_size=0)

@@ -80,3 +80,17 @@ def test_unknown_option_and_batch_index():
         tyreopt.evaluate_many([{"step_m": 100}, {"payload_kg": -1, "step_m": 100}])
     with pytest.raises(ValueError, match="dict"):
         tyreopt.evaluate(tyre=42)
+
+
+def test_errors_pickle():
+    """The errors cross processes (a Dask worker's error reaches the client as the same
+    class and message)."""
+    import pickle
+
+    with pytest.raises(tyreopt.InputError) as e:
+        tyreopt.evaluate(payload_kg=-5)
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is tyreopt.InputError and isinstance(back, ValueError)
+    assert str(back) == str(e.value)
+    m = pickle.loads(pickle.dumps(tyreopt.ModelError("no root")))
+    assert type(m) is tyreopt.ModelError and str(m) == "no root"

@@ -178,6 +178,16 @@ def test_received_reports_behave_as_computed():
     assert [b.to_json(False) for b in back] == texts
     assert _native.unpack_reports(_native.pack_reports([])) == []
     assert pickle.loads(pickle.dumps(tdask._Reports())) == []
+    # packed compactly: the numbers as 8-byte values, the texts' shared parts once (these
+    # 30 reports share 11 templates: half the texts' size; a long study's chunk, 1/3.6)
+    many = [r._n for r in tyreopt.evaluate_many(scenarios(30, step_m=200.0))]
+    assert len(_native.pack_reports(many)) < sum(len(n.to_json()) for n in many) / 1.8
+    # any mix packs and comes back as the same texts: reordered and repeated received
+    # reports, computed ones, and one received as text
+    one = tyreopt.Report(_native.report_from_json(texts[2]))
+    mix = [got[3], rs[0], got[1], got[1], one, rs[4]]
+    again = _native.unpack_reports(_native.pack_reports([m._n for m in mix]))
+    assert [a.to_json(False) for a in again] == [texts[i] for i in (3, 0, 1, 1, 2, 4)]
 
 
 def test_received_report_errors():
@@ -185,6 +195,18 @@ def test_received_report_errors():
 
     with pytest.raises(tyreopt.InputError, match="not a pack_reports blob"):
         _native.unpack_reports(b"[1, 2]")
+    # a damaged blob is refused whole when it arrives, never decoded into a wrong text
+    blob = _native.pack_reports([r._n for r in tyreopt.evaluate_many(scenarios(2))])
+    # the layout's tail: u32 M, M tag bytes, M 8-byte values
+    m = next(m for m in range(1, len(blob) // 9)
+             if int.from_bytes(blob[-9 * m - 4 : -9 * m], "little") == m)
+    tag = len(blob) - 9 * m
+    for bad, why in ((blob[:-1], "truncated"), (blob + b"x", "trailing bytes"),
+                     (blob[:tag] + b"\x09" + blob[tag + 1 :], "unknown number tag")):
+        with pytest.raises(tyreopt.InputError, match=f"packed reports: {why}"):
+            _native.unpack_reports(bad)
+    with pytest.raises(tyreopt.InputError, match="U\\+0001"):
+        _native.pack_reports([_native.report_from_json('{"fuel": "\x01"}')])
     bad = tyreopt.Report(_native.report_from_json('{"fuel": 1}'))
     with pytest.raises(tyreopt.InputError, match="report JSON"):
         bad.feasible

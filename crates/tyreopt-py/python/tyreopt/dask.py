@@ -7,8 +7,9 @@ stream and progress panes under the ``tyreopt-evaluate`` / ``tyreopt-fleet`` pre
 ``distributed.progress(futures)`` draws the usual progress bar. A task whose worker dies is
 rerun elsewhere by the scheduler (each chunk is a pure function of its scenarios), so a study
 survives a lost worker with identical results. Each chunk travels to its worker as one
-pickled blob (each distinct truck-and-mission part once) and its reports come back as one
-bytes object (their compact JSON texts), received while the other tasks still run.
+pickled blob (an object its scenarios share, once) and its reports come back as one compact
+bytes object, received while the other tasks still run. An input error
+names the scenario by its index in the study.
 
 Files named in the scenarios (TOML, roads, engine maps) must be readable by the workers under
 the same path (a shared file system), or be given as dicts / ``embedded:`` references.
@@ -21,7 +22,7 @@ from typing import Any, Sequence
 from . import Report, _native
 from . import evaluate_many as _evaluate_many
 
-__all__ = ["chunks", "submit_many", "evaluate_many", "fleet"]
+__all__ = ["chunks", "auto_chunk_size", "submit_many", "evaluate_many", "fleet"]
 
 
 def chunks(items: Sequence[Any], chunk_size: int) -> list[list[Any]]:
@@ -34,9 +35,10 @@ def chunks(items: Sequence[Any], chunk_size: int) -> list[list[Any]]:
 
 class _Reports(list):
     """One chunk's reports (a list of :class:`Report`), as a task returns them. It pickles as
-    one bytes object (``_native.pack_reports``: each report's compact JSON text on a line),
-    and unpickles in one native call into reports that are decoded on first use; so the
-    client decodes nothing to receive a chunk (it makes one small Python object per report).
+    one bytes object (``_native.pack_reports``: each report's JSON text with its numbers as
+    8-byte values and the texts' shared parts once, about a quarter of the text's size), and
+    unpickles in one native call into reports that are decoded on first use; so the client
+    decodes nothing to receive a chunk (it makes one small Python object per report).
     """
 
     __slots__ = ()
@@ -58,13 +60,25 @@ def _as_text(reports: list[Report]) -> _Reports:
 def _run_chunk_blob(blob: bytes, threads: int | None) -> list[Report]:
     import pickle
 
-    rests, rows = pickle.loads(blob)
-    rests = [pickle.loads(r) for r in rests]
-    scenarios = []
-    for ri, fit, keys in rows:
-        rest = rests[ri]
-        scenarios.append({k: fit[k] if k in fit else rest[k] for k in keys})
-    return _as_text(_evaluate_many(scenarios, threads=threads))
+    idx, scenarios = pickle.loads(blob)
+    try:
+        reports = _evaluate_many(scenarios, threads=threads)
+    except _native.InputError as e:
+        raise _reindexed(e, idx) from None
+    return _as_text(reports)
+
+
+def _reindexed(e: Exception, idx: list[int]) -> Exception:
+    """An input error of a chunk's scenario ``j`` ("scenarios[j]: ...") as the study's
+    scenario ``idx[j]``, so the message names the scenario the caller gave."""
+    msg = str(e)
+    head, sep, rest = msg.partition("]")
+    if sep and head.startswith("scenarios["):
+        try:
+            return _native.InputError(f"scenarios[{idx[int(head[10:])]}]{rest}")
+        except (ValueError, IndexError):
+            pass
+    return e
 
 
 # Options that do not change what is compiled (the truck on the mission).
@@ -73,68 +87,85 @@ _FITMENT_KEYS = ("tyre", "steer_tyre", "drive_tyre", "rear_tyre", "trailer_tyre"
 _FITMENT_SET = frozenset(_FITMENT_KEYS)
 
 
-def _split(scenarios: Sequence[dict[str, Any]]) -> tuple[list[bytes], list[tuple]]:
-    """Each scenario as its pickled compile part (the options but the fitment's: what is
-    compiled, the same bytes for the same truck and mission built the same way) and a row
-    (fitment options, key order)."""
+def _grouped(scenarios: Sequence[dict[str, Any]]) -> list[int]:
+    """The scenarios' indices with those of the same compile part (the options but the
+    fitment's: what is compiled) together, the groups in order of first appearance and the
+    scenarios in input order within each.
+
+    A study built from lists shares its truck and mission objects, so the scenarios are first
+    put in classes natively (`_native._compile_classes`: values by value for scalars, by
+    identity for objects, no pickling); one scenario of each class is then pickled without
+    its fitment, and classes whose bytes are equal (equal dicts that are other objects) are
+    one group."""
     import pickle
 
-    dumps = pickle.dumps
+    cls = _native._compile_classes(scenarios, list(_FITMENT_KEYS))
+    first: dict[int, int] = {}
+    for i, c in enumerate(cls):
+        if c not in first:
+            first[c] = i
+    if len(first) <= 1:
+        return list(range(len(cls)))
     fitset = _FITMENT_SET
-    rests: list[bytes] = []
-    rows: list[tuple] = []
-    for i, s in enumerate(scenarios):
-        if not isinstance(s, dict):
-            raise _native.InputError(f"scenarios[{i}]: must be a dict of evaluate options")
-        if fitset.isdisjoint(s):
-            rest, fit = s, {}
-        else:
-            rest = {k: v for k, v in s.items() if k not in fitset}
-            fit = {k: v for k, v in s.items() if k in fitset}
-        rests.append(dumps(rest, protocol=5))
-        rows.append((fit, tuple(s)))
-    return rests, rows
+    by_bytes: dict[bytes, int] = {}
+    group_of = []
+    for i in first.values():  # in class order, i.e. of first appearance
+        part = {k: v for k, v in scenarios[i].items() if k not in fitset}
+        group_of.append(by_bytes.setdefault(pickle.dumps(part, protocol=5), len(by_bytes)))
+    g = [group_of[c] for c in cls]
+    return sorted(range(len(cls)), key=g.__getitem__)  # stable: input order within a group
 
 
-def _pack(rests: list[bytes], rows: list[tuple], idx: list[int]) -> bytes:
-    """The blob of one chunk (scenarios ``idx``): its distinct compile parts once each, then
-    one (compile part, fitment options, key order) row per scenario."""
-    import pickle
-
-    local: dict[bytes, int] = {}
-    out = []
-    for i in idx:
-        r = rests[i]
-        j = local.setdefault(r, len(local))
-        fit, keys = rows[i]
-        out.append((j, fit, keys))
-    return pickle.dumps((list(local), out), protocol=5)
+# Dask costs milliseconds of client and scheduler CPU per task (about 4 ms on this project's
+# 2-core test machine, measured with empty tasks), and a scenario about 0.1-0.3 ms of worker
+# time: chunks of up to 1000 keep that cost to a few per cent, 4 chunks per worker thread
+# keep the load balanced (and a lost worker's rerun short), and at least 64 scenarios per
+# chunk keep a small study from being cut finer than it is worth.
+_CHUNK_MAX = 1000
+_CHUNK_MIN = 64
+_CHUNKS_PER_THREAD = 4
 
 
-def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int,
+def auto_chunk_size(client: Any, n: int) -> int:
+    """The chunk size ``chunk_size=None`` uses for ``n`` scenarios on ``client``'s cluster:
+    about 4 chunks per worker thread, within 64..1000 scenarios (1000 when the cluster has no
+    workers yet)."""
+    threads = sum(client.nthreads().values())
+    if threads < 1:
+        return _CHUNK_MAX
+    per = -(-n // (_CHUNKS_PER_THREAD * threads))  # ceil
+    return max(_CHUNK_MIN, min(_CHUNK_MAX, per))
+
+
+def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int | None,
             threads: int | None, group: bool) -> tuple[list[Any], list[int]]:
     """The chunk tasks and the order of the scenarios in them (input indices)."""
     import hashlib
+    import pickle
 
-    if not isinstance(chunk_size, int) or chunk_size < 1:
-        raise _native.InputError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
-    rests, rows = _split(scenarios)
+    if chunk_size is None:
+        chunk_size = auto_chunk_size(client, len(scenarios))
+    elif not isinstance(chunk_size, int) or chunk_size < 1:
+        raise _native.InputError(
+            f"chunk_size: must be an integer >= 1 or None (automatic), got {chunk_size!r}")
     if group:
-        # Scenarios with the same compile part go into the same chunks (so each chunk
-        # compiles as few missions as possible), the groups in order of first appearance.
-        groups: dict[bytes, list[int]] = {}
-        for i, r in enumerate(rests):
-            groups.setdefault(r, []).append(i)
-        order = [i for g in groups.values() for i in g]
+        order = _grouped(scenarios)
     else:
-        order = list(range(len(rests)))
-    # Each chunk travels as one pickled blob: `client.submit` walks every nested argument in
-    # Python looking for futures (~0.4 ms per scenario dict, serially, on the client), and
-    # dask's `tokenize` as much again; on bytes both are free. A chunk holds each distinct
-    # compile part (the truck and mission dicts) once. The keys' token is a content hash of
-    # the blobs, so the same study gets the same keys.
-    blobs = [_pack(rests, rows, order[i : i + chunk_size])
-             for i in range(0, len(order), chunk_size)]
+        for i, s in enumerate(scenarios):
+            if not isinstance(s, dict):
+                raise _native.InputError(f"scenarios[{i}]: must be a dict of evaluate options")
+        order = list(range(len(scenarios)))
+    # Each chunk travels as one pickled blob (its input indices and its scenarios):
+    # `client.submit` walks every nested argument in Python looking for futures (~0.4 ms per
+    # scenario dict, serially, on the client), and dask's `tokenize` as much again; on bytes
+    # both are free. Pickle writes an object the chunk's scenarios share (a truck, a mission,
+    # a tyre) once, and the worker gets it back shared, so it reads it once. The keys' token
+    # is a content hash of the blobs, so the same study gets the same keys.
+    dumps = pickle.dumps
+    blobs = []
+    for j in range(0, len(order), chunk_size):
+        idx = order[j : j + chunk_size]
+        blobs.append(dumps((idx, [scenarios[i] for i in idx]), protocol=5))
     h = hashlib.blake2b(repr(threads).encode(), digest_size=16)
     for b in blobs:
         h.update(b)
@@ -148,19 +179,21 @@ def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int,
     return client.map(_run_chunk_blob, blobs, key=keys, pure=False, threads=threads), order
 
 
-def submit_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int = 64,
+def submit_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int | None = None,
                 threads: int | None = 1) -> list[Any]:
     """Submit the chunks as tasks; returns one future per chunk (a list of reports each), in
-    order — for ``distributed.progress``, ``as_completed`` or ``client.gather``. ``threads``:
-    rayon threads per task (default 1: Dask's worker threads give the parallelism)."""
+    order — for ``distributed.progress``, ``as_completed`` or ``client.gather``.
+    ``chunk_size``: scenarios per task (None: :func:`auto_chunk_size`). ``threads``: rayon
+    threads per task (default 1: Dask's worker threads give the parallelism)."""
     return _submit(client, list(scenarios), chunk_size, threads, group=False)[0]
 
 
-def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int = 64,
-                  threads: int | None = 1, progress: bool = False,
-                  group: bool = True) -> list[Report]:
+def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]],
+                  chunk_size: int | None = None, threads: int | None = 1,
+                  progress: bool = False, group: bool = True) -> list[Report]:
     """:func:`tyreopt.evaluate_many` on a Dask cluster: the reports, in input order, identical
-    to the in-process run. ``group``: put scenarios with the same truck and mission into the
+    to the in-process run. ``chunk_size``: scenarios per task (None: about 4 tasks per
+    worker thread, 64 to 1000 scenarios each; see :func:`auto_chunk_size`). ``group``: put scenarios with the same truck and mission into the
     same chunks (so each chunk compiles as few missions as possible); the output order is
     still the input order. ``progress``: also draw ``distributed.progress`` (a notebook
     widget, or a text bar in a terminal).
