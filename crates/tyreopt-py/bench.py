@@ -56,11 +56,16 @@ def overhead(n: int, tmp: str) -> dict[str, float]:
             "LongHaul": _overhead_of("LongHaul step_m=200", n, {"step_m": 200.0})}
 
 
-def scenarios(n: int, fresh: bool = False) -> list[dict]:
+# --fresh: every scenario with its own dict copies.
+_FRESH = False
+
+
+def scenarios(n: int, fresh: bool | None = None) -> list[dict]:
     """``n`` scenarios cycling through 3 tyres x 37 pressures, 5 payloads and the 2 default
     missions, as a study built from lists is: the scenarios share the tyre variants' and the
     missions' dict objects. ``fresh``: every scenario its own copies instead (the costliest
     case for reading and sending them)."""
+    fresh = _FRESH if fresh is None else fresh
     tyres = tyreopt.default_tyres()
     missions = tyreopt.default_missions()
     variants: dict[tuple[int, int], dict] = {}
@@ -78,48 +83,51 @@ def scenarios(n: int, fresh: bool = False) -> list[dict]:
     return out
 
 
-def best_of(k: int, f) -> float:
-    ts = []
-    for _ in range(k):
-        t0 = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - t0)
-    return min(ts)
-
-
-def threads(n: int) -> dict[str, float]:
-    """evaluate_many on 1 and 2 threads (best of 3 each), and where the time goes: the phases
-    of the last call (`_native._last_evaluate_many_phases`). The serial ones (reading the
-    dicts with the GIL, grouping, finishing, making the report objects) against the CPU time
-    of the parallel ones (resolving the specs, compiling, evaluating) bound the speed-up as
-    Amdahl's law does, 1 / (s + (1 - s) / 2) for a serial share s; CPU times hardly change
-    with the machine's load, wall times do."""
+def threads(n: int, reps: int) -> dict[str, float]:
+    """evaluate_many on 1 and 2 threads, the runs alternating 1, 2, 1, 2, ... (``reps``
+    pairs, so that each pair sees about the same machine load): the median of the pairs'
+    ratios, and the best run of each against the other's best. Where the time goes: the
+    phases of the last call of each (`_native._last_evaluate_many_phases`). The serial ones
+    (reading the dicts with the GIL, grouping, finishing, making the report objects) against
+    the CPU time of the parallel ones (resolving the specs, compiling, evaluating) bound the
+    speed-up as Amdahl's law does, 1 / (s + (1 - s) / 2) for a serial share s; CPU times
+    hardly change with the machine's load, wall times do."""
     sc = scenarios(n)
     tyreopt.evaluate_many(sc[:10])
-    out: dict[int, float] = {}
+    wall: dict[int, list[float]] = {1: [], 2: []}
+    cpu: dict[int, list[float]] = {1: [], 2: []}
+    phases: dict[int, dict[str, float]] = {}
+    for _ in range(reps):
+        for k in (1, 2):
+            c0, w0 = time.process_time(), time.perf_counter()
+            tyreopt.evaluate_many(sc, threads=k)
+            wall[k].append(time.perf_counter() - w0)
+            cpu[k].append(time.process_time() - c0)
+            phases[k] = _native._last_evaluate_many_phases()
     share: dict[int, float] = {}
+    med = statistics.median
     for k in (1, 2):
-        # CPU time / wall time over the same three runs (the best run's wall time against the
-        # mean CPU time read high, e.g. 1.10 on 1 thread, when the runs' times vary).
-        c0, w0 = time.process_time(), time.perf_counter()
-        out[k] = best_of(3, lambda: tyreopt.evaluate_many(sc, threads=k))
-        cpu = (time.process_time() - c0) / (time.perf_counter() - w0) * out[k]
-        p = _native._last_evaluate_many_phases()
+        p = phases[k]
         serial = p["parse_cpu"] + p["group"] + p["finish"] + p["wrap"]
         par = p["resolve_cpu"] + p["compile_busy"] + p["evaluate_cpu"]
         share[k] = serial / (serial + par) if serial + par > 0 else 0.0
-        print(f"evaluate_many, {n} scenarios, {k} thread(s): {out[k]:.3f} s ({n/out[k]:.0f}/s), "
-              f"CPU time / wall time {cpu/out[k]:.2f}")
+        print(f"evaluate_many, {n} scenarios, {k} thread(s), {reps} runs: median "
+              f"{med(wall[k]):.3f} s, best {min(wall[k]):.3f} s ({n/min(wall[k]):.0f}/s), CPU "
+              f"time / wall time {med(c / w for c, w in zip(cpu[k], wall[k])):.2f}")
         print(f"  last call's phases per scenario: serial {serial/n*1e6:.1f} µs (reading the "
               f"dicts {p['parse_cpu']/n*1e6:.1f} µs CPU, grouping {p['group']/n*1e6:.1f}, "
               f"finishing {p['finish']/n*1e6:.1f}, report objects {p['wrap']/n*1e6:.1f}); "
               f"parallel, CPU: resolving {p['resolve_cpu']/n*1e6:.1f} µs, compiling "
               f"{p['compile_busy']/n*1e6:.1f}, evaluating {p['evaluate_cpu']/n*1e6:.1f} "
               f"(evaluate phase CPU / wall {p['evaluate_cpu']/max(p['evaluate'], 1e-9):.2f})")
+    ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
     s = share[2]
-    print(f"  speed-up 1 -> 2 threads: {out[1]/out[2]:.2f}x; serial share of the CPU time "
-          f"{s:.1%}, bounding it at {1 / (s + (1 - s) / 2):.2f}x")
-    return {"ratio": out[1] / out[2], "share": s, "bound": 1 / (s + (1 - s) / 2)}
+    best = min(wall[1]) / min(wall[2])
+    print(f"  speed-up 1 -> 2 threads: median of the pairs {med(ratios):.2f}x (pairs: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)}), best/best {best:.2f}x; serial share of "
+          f"the CPU time {s:.1%}, bounding it at {1 / (s + (1 - s) / 2):.2f}x")
+    return {"ratio": med(ratios), "best": best, "ratio_min": ratios[0],
+            "ratio_max": ratios[-1], "share": s, "bound": 1 / (s + (1 - s) / 2)}
 
 
 def _phases(client, sc: list[dict], chunk: int | None, idle: float) -> dict[str, float]:
@@ -218,14 +226,15 @@ def dask(n: int, chunk: int | None, reps: int) -> dict:
               f"CPU time: client {med(cpu[w]):.3f} s (net of idle), workers {med(wcpu[w]):.2f} s "
               f"(client share {share[w]:.1%})")
     print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
-          f"{', '.join(f'{r:.2f}' for r in ratios)}; results identical to in-process)")
+          f"{', '.join(f'{r:.2f}' for r in ratios)}), best/best "
+          f"{min(wall[1]) / min(wall[2]):.2f}x; results identical to in-process")
     for w, p in ph.items():
         print(f"  one more run, {w} worker(s), from the task stream: {p['total']:.2f} s; before "
               f"the first task {p['head']:.3f} s, after the last {p['tail']:.3f} s; the "
               f"workers' compute {p['compute']:.2f} s in all; client CPU {p['cpu']:.3f} s (net of idle)")
     c, x = med(cpu[1]), med(wcpu[1])
     return {"ratio": med(ratios), "ratio_min": ratios[0], "ratio_max": ratios[-1],
-            "t1": med(wall[1]), "t2": med(wall[2]), "share_1": share[1], "share_2": share[2],
+            "best": min(wall[1]) / min(wall[2]), "t1": med(wall[1]), "t2": med(wall[2]), "share_1": share[1], "share_2": share[2],
             "bound": (c + x) / (c + x / 2), "reps": reps}
 
 
@@ -235,11 +244,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--calls", type=int, default=2000)
     ap.add_argument("--many-n", type=int, default=2000)
+    ap.add_argument("--many-reps", type=int, default=7, help="evaluate_many runs per thread count")
     ap.add_argument("--dask-n", type=int, default=10000)
     ap.add_argument("--chunk", type=int, default=None,
                     help="scenarios per Dask task (default: tyreopt.dask's automatic size)")
-    ap.add_argument("--reps", type=int, default=5, help="Dask runs per cluster size")
+    ap.add_argument("--reps", type=int, default=7, help="Dask runs per cluster size")
+    ap.add_argument("--fresh", action="store_true",
+                    help="every scenario its own copies of the tyre and mission dicts")
     a = ap.parse_args()
+    global _FRESH
+    _FRESH = a.fresh
     if _native._debug_build:
         print("warning: the installed tyreopt is a dev-profile build (scripts/test's); its "
               "times are not the release numbers (see the README to install a release build)")
@@ -248,22 +262,25 @@ def main() -> None:
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
         over = overhead(a.calls, tmp)
-    thr = threads(a.many_n)
+    thr = threads(a.many_n, a.many_reps)
     d = dask(a.dask_n, a.chunk, a.reps)
     load1 = os.getloadavg()
     print()
     print("summary")
     print(f"  Python overhead per evaluate (median): {over['1 km road']*1e6:.1f} µs "
           f"(1 km road), {over['LongHaul']*1e6:.1f} µs (LongHaul step_m=200)")
-    print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): {thr['ratio']:.2f}x "
-          f"(serial share {thr['share']:.1%} of the CPU time, bounding it at "
-          f"{thr['bound']:.2f}x)")
+    print(f"  evaluate_many 1 -> 2 threads ({a.many_n} scenarios): median {thr['ratio']:.2f}x "
+          f"over {a.many_reps} pairs (min {thr['ratio_min']:.2f}, max {thr['ratio_max']:.2f}), "
+          f"best/best {thr['best']:.2f}x (serial share {thr['share']:.1%} of the CPU time, "
+          f"bounding it at {thr['bound']:.2f}x)")
     print(f"  Dask 1 -> 2 workers ({a.dask_n} evaluations, chunk {a.chunk or 'auto'}): median "
           f"{d['ratio']:.2f}x over {d['reps']} pairs (min {d['ratio_min']:.2f}, max "
-          f"{d['ratio_max']:.2f}); {d['t1']:.2f} s -> {d['t2']:.2f} s")
+          f"{d['ratio_max']:.2f}), best/best {d['best']:.2f}x; median {d['t1']:.2f} s -> "
+          f"{d['t2']:.2f} s")
     print(f"  Dask client-side cost: {d['share_1']:.1%} (1 worker) / {d['share_2']:.1%} "
           f"(2 workers) of all CPU time (client + workers), bounding 1 -> 2 workers at "
           f"{d['bound']:.2f}x")
+    print(f"  scenarios: {'each with its own dict copies' if a.fresh else 'sharing dicts'}")
     print(f"  cpu count {os.cpu_count()}; load average (1, 5, 15 min) at start "
           f"{', '.join(f'{x:.2f}' for x in load0)}, at end {', '.join(f'{x:.2f}' for x in load1)}")
 

@@ -211,8 +211,12 @@ impl NativeReport {
 }
 
 fn native(r: Report) -> NativeReport {
+    native_arc(Arc::new(r))
+}
+
+fn native_arc(r: Arc<Report>) -> NativeReport {
     NativeReport {
-        report: OnceLock::from(Ok(Arc::new(r))),
+        report: OnceLock::from(Ok(r)),
         received: Received::None,
     }
 }
@@ -457,11 +461,54 @@ fn add_ns(a: &AtomicU64, t: Instant) {
     a.fetch_add(ns, Ordering::Relaxed);
 }
 
+/// Group items by their key (`.2`, with its hash `.1`), the groups numbered in order of first
+/// appearance: each item's group and each group's first item. Serially only by the hash;
+/// every item's key is then checked against its group's first one on the pool, and only a
+/// hash collision (never seen: 64 bits) falls back to comparing keys serially.
+fn group_by_key<T: Sync>(items: &[(T, u64, String)]) -> (Vec<usize>, Vec<usize>) {
+    let mut by_hash: HashMap<u64, usize> = HashMap::with_capacity(16);
+    let mut first: Vec<usize> = Vec::new();
+    let group: Vec<usize> = items
+        .iter()
+        .enumerate()
+        .map(|(i, (_, h, _))| {
+            *by_hash.entry(*h).or_insert_with(|| {
+                first.push(i);
+                first.len() - 1
+            })
+        })
+        .collect();
+    let exact = items
+        .par_iter()
+        .zip(group.par_iter())
+        .with_min_len(64)
+        .all(|((_, _, k), &g)| *k == items[first[g]].2);
+    if exact {
+        return (group, first);
+    }
+    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
+    let mut first: Vec<usize> = Vec::new();
+    let mut group = Vec::with_capacity(items.len());
+    for (i, (_, h, k)) in items.iter().enumerate() {
+        let gs = by_hash.entry(*h).or_default();
+        let g = match gs.iter().find(|&&g| items[first[g]].2 == *k) {
+            Some(&g) => g,
+            None => {
+                gs.push(first.len());
+                first.push(i);
+                first.len() - 1
+            }
+        };
+        group.push(g);
+    }
+    (group, first)
+}
+
 /// Evaluate many scenarios: each (truck, mission) is compiled once, then every scenario is
 /// evaluated in parallel; results in input order, the same at any thread count. Everything
 /// but the grouping's hash-map runs on the pool: the specs are resolved (each task with its
 /// own cache of parsed dicts) and each scenario's (truck, mission) key written in parallel.
-fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
+fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Arc<Report>>> {
     use std::hash::{Hash, Hasher};
     let t = Instant::now();
     let cpu = pool_cpu();
@@ -493,22 +540,7 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
     ph.resolve = t.elapsed().as_secs_f64();
     ph.resolve_cpu = pool_cpu() - cpu;
     let t = Instant::now();
-    // Group by key, the groups numbered in order of first appearance.
-    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
-    let mut first: Vec<usize> = Vec::new();
-    let mut group = Vec::with_capacity(scen.len());
-    for (i, (_, h, k)) in scen.iter().enumerate() {
-        let gs = by_hash.entry(*h).or_default();
-        let g = match gs.iter().find(|&&g| scen[first[g]].2 == *k) {
-            Some(&g) => g,
-            None => {
-                gs.push(first.len());
-                first.push(i);
-                first.len() - 1
-            }
-        };
-        group.push(g);
-    }
+    let (group, first) = group_by_key(&scen);
     // The keys freed on the pool too (thousands of kB-long strings).
     let scen: Vec<Scenario> = scen.into_par_iter().map(|(s, _, _)| s).collect();
     ph.group = t.elapsed().as_secs_f64();
@@ -529,7 +561,8 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
     ph.compile_busy = busy.swap(0, Ordering::Relaxed) as f64 * 1e-9;
     let t = Instant::now();
     let cpu = pool_cpu();
-    let results: Vec<Res<Report>> = scen
+    // Each report boxed here, on the pool (a few kB moved once), not when it is wrapped.
+    let results: Vec<Res<Arc<Report>>> = scen
         .par_iter()
         .zip(group.par_iter())
         .map(|(s, &g)| {
@@ -538,7 +571,7 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Report>> {
             let rrc = loader.rrc_setup(&s.options)?;
             let r = c.evaluate(&Fitment::new(&s.fitment, &rrc)?);
             add_ns(&busy, t);
-            Ok(r?)
+            Ok(Arc::new(r?))
         })
         .collect();
     ph.evaluate = t.elapsed().as_secs_f64();
@@ -593,7 +626,7 @@ fn evaluate_many(
         Ok((rs, ph))
     })?;
     let t = Instant::now();
-    let out: Vec<NativeReport> = rs.into_iter().map(native).collect();
+    let out: Vec<NativeReport> = rs.into_iter().map(native_arc).collect();
     ph.wrap = t.elapsed().as_secs_f64();
     if let Ok(mut p) = LAST_PHASES.lock() {
         *p = ph;
