@@ -56,29 +56,45 @@ def overhead(n: int, tmp: str) -> dict[str, float]:
             "LongHaul": _overhead_of("LongHaul step_m=200", n, {"step_m": 200.0})}
 
 
+def _machine() -> tuple[float, float]:
+    """This machine's busy CPU time (all processes, the kernel and the hypervisor's steal)
+    and its steal time alone, in seconds since boot (Linux /proc/stat; zeros elsewhere)."""
+    import os
+
+    try:
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return 0.0, 0.0
+    hz = os.sysconf("SC_CLK_TCK")
+    busy = sum(v) - v[3] - v[4]  # all but idle and iowait (guest time is within user)
+    return busy / hz, (v[7] if len(v) > 7 else 0) / hz
+
+
 # --fresh: every scenario with its own dict copies.
 _FRESH = False
 
 
 def scenarios(n: int, fresh: bool | None = None) -> list[dict]:
-    """``n`` scenarios cycling through 3 tyres x 37 pressures, 5 payloads and the 2 default
-    missions, as a study built from lists is: the scenarios share the tyre variants' and the
-    missions' dict objects. ``fresh``: every scenario its own copies instead (the costliest
-    case for reading and sending them)."""
+    """``n`` distinct scenarios (up to 10 020): 2 missions x 3 tyres x 167 pressures (700 to
+    899.2 kPa in 1.2 kPa steps) x 10 payloads (0 to 9 t), the mission changing fastest, as a
+    study built from lists is: the scenarios share the missions' and the tyre variants' dict
+    objects. ``fresh``: every scenario its own copies instead (the costliest case for reading
+    and sending them). No two scenarios are the same, so no cache can skip one."""
     fresh = _FRESH if fresh is None else fresh
     tyres = tyreopt.default_tyres()
     missions = tyreopt.default_missions()
     variants: dict[tuple[int, int], dict] = {}
     out = []
     for i in range(n):
-        key = (i % 3, i % 37)
+        key = ((i // 2) % 3, (i // 6) % 167)
         t = variants.get(key)
         if t is None or fresh:
             t = dict(tyres[key[0]])
-            t["pressure_kpa"] = 700.0 + key[1] * 5.0
+            t["pressure_kpa"] = 700.0 + key[1] * 1.2
             variants[key] = t
-        m = missions[(i // 5) % 2]
-        out.append({"tyre": t, "payload_kg": 2000.0 * (i % 5), "step_m": 200.0,
+        m = missions[i % 2]
+        out.append({"tyre": t, "payload_kg": 1000.0 * ((i // 1002) % 10), "step_m": 200.0,
                     "mission": copy.deepcopy(m) if fresh else m})
     return out
 
@@ -97,12 +113,17 @@ def threads(n: int, reps: int) -> dict[str, float]:
     wall: dict[int, list[float]] = {1: [], 2: []}
     cpu: dict[int, list[float]] = {1: [], 2: []}
     phases: dict[int, dict[str, float]] = {}
+    other: dict[int, list[float]] = {1: [], 2: []}
     for _ in range(reps):
         for k in (1, 2):
+            m0 = _machine()
             c0, w0 = time.process_time(), time.perf_counter()
             tyreopt.evaluate_many(sc, threads=k)
             wall[k].append(time.perf_counter() - w0)
             cpu[k].append(time.process_time() - c0)
+            m1 = _machine()
+            # CPU the rest of the machine took meanwhile (other processes, steal), in cores
+            other[k].append(max(0.0, m1[0] - m0[0] - cpu[k][-1]) / wall[k][-1])
             phases[k] = _native._last_evaluate_many_phases()
     share: dict[int, float] = {}
     med = statistics.median
@@ -113,16 +134,21 @@ def threads(n: int, reps: int) -> dict[str, float]:
         share[k] = serial / (serial + par) if serial + par > 0 else 0.0
         print(f"evaluate_many, {n} scenarios, {k} thread(s), {reps} runs: median "
               f"{med(wall[k]):.3f} s, best {min(wall[k]):.3f} s ({n/min(wall[k]):.0f}/s), CPU "
-              f"time / wall time {med(c / w for c, w in zip(cpu[k], wall[k])):.2f}")
+              f"time / wall time {med(c / w for c, w in zip(cpu[k], wall[k])):.2f}; the rest "
+              f"of the machine meanwhile: median {med(other[k]):.2f} cores")
         print(f"  last call's phases per scenario: serial {serial/n*1e6:.1f} µs (reading the "
               f"dicts {p['parse_cpu']/n*1e6:.1f} µs CPU, grouping {p['group']/n*1e6:.1f}, "
               f"finishing {p['finish']/n*1e6:.1f}, report objects {p['wrap']/n*1e6:.1f}); "
               f"parallel, CPU: resolving {p['resolve_cpu']/n*1e6:.1f} µs, compiling "
               f"{p['compile_busy']/n*1e6:.1f}, evaluating {p['evaluate_cpu']/n*1e6:.1f} "
               f"(evaluate phase CPU / wall {p['evaluate_cpu']/max(p['evaluate'], 1e-9):.2f})")
-    ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
+    pairs = sorted(zip((a / b for a, b in zip(wall[1], wall[2])), other[2]))
+    ratios = [r for r, _ in pairs]
     s = share[2]
     best = min(wall[1]) / min(wall[2])
+    quiet = [r for r, o in pairs if o < 0.05]
+    print(f"  pairs whose 2-thread run had the machine to itself (the rest < 0.05 cores): "
+          f"{len(quiet)}" + (f", median {med(quiet):.2f}x" if quiet else ""))
     print(f"  speed-up 1 -> 2 threads: median of the pairs {med(ratios):.2f}x (pairs: "
           f"{', '.join(f'{r:.2f}' for r in ratios)}), best/best {best:.2f}x; serial share of "
           f"the CPU time {s:.1%}, bounding it at {1 / (s + (1 - s) / 2):.2f}x")
@@ -191,14 +217,15 @@ def dask(n: int, chunk: int | None, reps: int) -> dict:
     cpu: dict[int, list[float]] = {1: [], 2: []}
     wcpu: dict[int, list[float]] = {1: [], 2: []}
     idles: dict[int, list[float]] = {1: [], 2: []}
+    other: dict[int, list[float]] = {1: [], 2: []}
     ph: dict[int, dict[str, float]] = {}
     for rep in range(reps):
         for w in (1, 2):
             with _cluster(w) as cl, distributed.Client(cl, set_as_default=False) as k:
                 k.wait_for_workers(w)
-                # warm: every worker evaluates the first 250 scenarios (all 111 tyre variants,
-                # both missions, all payloads)
-                k.run(_warm, sc[:250])
+                # warm: every worker evaluates a few scenarios of both missions (loads the
+                # roads and fits the tyres' surrogates, as at the start of any long study)
+                k.run(_warm, sc[:12])
                 if rep == 0 and w == 2:
                     print(f"dask: chunk size {chunk or tdask.auto_chunk_size(k, n)} on 2 "
                           f"workers{'' if chunk else ' (automatic)'}")
@@ -207,16 +234,24 @@ def dask(n: int, chunk: int | None, reps: int) -> dict:
                 idle = (time.process_time() - p0) / (time.perf_counter() - t0)
                 idles[w].append(idle)
                 w0 = _workers_cpu(k)
+                m0 = _machine()
                 t0, p0 = time.perf_counter(), time.process_time()
                 out = tdask.evaluate_many(k, sc, chunk_size=chunk)
                 wall[w].append(time.perf_counter() - t0)
-                cpu[w].append(time.process_time() - p0 - idle * wall[w][-1])
+                ours = time.process_time() - p0
+                m1 = _machine()
+                cpu[w].append(ours - idle * wall[w][-1])
                 wcpu[w].append(_workers_cpu(k) - w0)
+                # the rest of the machine meanwhile (other processes, steal; the nannies'
+                # little is counted here too), in cores
+                other[w].append(max(0.0, m1[0] - m0[0] - ours - wcpu[w][-1]) / wall[w][-1])
                 assert [r.to_json(False) for r in out] == ref, "Dask results differ"
                 del out
                 if rep == reps - 1:
                     ph[w] = _phases(k, sc, chunk, idle)
-    ratios = sorted(a / b for a, b in zip(wall[1], wall[2]))
+    pairs = sorted(zip((a / b for a, b in zip(wall[1], wall[2])), other[2]))
+    ratios = [r for r, _ in pairs]
+    quiet = [r for r, o in pairs if o < 0.05]
     share = {w: med(c / (c + x) for c, x in zip(cpu[w], wcpu[w])) for w in (1, 2)}
     print(f"dask: this process with the cluster idle: {med(idles[1]):.3f} (1 worker), "
           f"{med(idles[2]):.3f} (2 workers) s of CPU per s")
@@ -224,10 +259,13 @@ def dask(n: int, chunk: int | None, reps: int) -> dict:
         print(f"dask, {n} evaluations, {w} worker(s), {reps} runs: median {med(wall[w]):.2f} s "
               f"({n/med(wall[w]):.0f}/s; min {min(wall[w]):.2f}, max {max(wall[w]):.2f}); "
               f"CPU time: client {med(cpu[w]):.3f} s (net of idle), workers {med(wcpu[w]):.2f} s "
-              f"(client share {share[w]:.1%})")
+              f"(client share {share[w]:.1%}); the rest of the machine meanwhile: median "
+              f"{med(other[w]):.2f} cores")
     print(f"  speed-up 1 -> 2 workers: median {med(ratios):.2f}x (pairs: "
           f"{', '.join(f'{r:.2f}' for r in ratios)}), best/best "
           f"{min(wall[1]) / min(wall[2]):.2f}x; results identical to in-process")
+    print(f"  pairs whose 2-worker run had the machine to itself (the rest < 0.05 cores): "
+          f"{len(quiet)}" + (f", median {med(quiet):.2f}x" if quiet else ""))
     for w, p in ph.items():
         print(f"  one more run, {w} worker(s), from the task stream: {p['total']:.2f} s; before "
               f"the first task {p['head']:.3f} s, after the last {p['tail']:.3f} s; the "
