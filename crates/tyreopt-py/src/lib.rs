@@ -461,37 +461,39 @@ fn add_ns(a: &AtomicU64, t: Instant) {
     a.fetch_add(ns, Ordering::Relaxed);
 }
 
-/// Group items by their key (`.2`, with its hash `.1`), the groups numbered in order of first
-/// appearance: each item's group and each group's first item. Serially only by the hash;
-/// every item's key is then checked against its group's first one on the pool, and only a
-/// hash collision (never seen: 64 bits) falls back to comparing keys serially.
-fn group_by_key<T: Sync>(items: &[(T, u64, String)]) -> (Vec<usize>, Vec<usize>) {
+/// Group items by their key (a hash and the text it hashes), the groups numbered in order of
+/// first appearance: each item's group and each group's first item. Serially only by the
+/// hash; every item's key is then checked against its group's first one on the pool, and only
+/// a hash collision (never seen: 64 bits) falls back to comparing keys serially.
+fn group_by_key(keys: &[(u64, &str)]) -> (Vec<usize>, Vec<usize>) {
+    // The same text (shared by scenarios of one resolved compile part) is equal at once.
+    let same = |a: &str, b: &str| std::ptr::eq(a, b) || a == b;
     let mut by_hash: HashMap<u64, usize> = HashMap::with_capacity(16);
     let mut first: Vec<usize> = Vec::new();
-    let group: Vec<usize> = items
+    let group: Vec<usize> = keys
         .iter()
         .enumerate()
-        .map(|(i, (_, h, _))| {
+        .map(|(i, (h, _))| {
             *by_hash.entry(*h).or_insert_with(|| {
                 first.push(i);
                 first.len() - 1
             })
         })
         .collect();
-    let exact = items
+    let exact = keys
         .par_iter()
         .zip(group.par_iter())
         .with_min_len(64)
-        .all(|((_, _, k), &g)| *k == items[first[g]].2);
+        .all(|((_, k), &g)| same(k, keys[first[g]].1));
     if exact {
         return (group, first);
     }
     let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
     let mut first: Vec<usize> = Vec::new();
-    let mut group = Vec::with_capacity(items.len());
-    for (i, (_, h, k)) in items.iter().enumerate() {
+    let mut group = Vec::with_capacity(keys.len());
+    for (i, (h, k)) in keys.iter().enumerate() {
         let gs = by_hash.entry(*h).or_default();
-        let g = match gs.iter().find(|&&g| items[first[g]].2 == *k) {
+        let g = match gs.iter().find(|&&g| same(keys[first[g]].1, k)) {
             Some(&g) => g,
             None => {
                 gs.push(first.len());
@@ -504,45 +506,113 @@ fn group_by_key<T: Sync>(items: &[(T, u64, String)]) -> (Vec<usize>, Vec<usize>)
     (group, first)
 }
 
+/// What a scenario compiles: its truck and mission, and their JSON text (with its hash) as
+/// the key that groups the scenarios compiled together.
+struct Part {
+    truck: tyreopt::TruckSpec,
+    mission: tyreopt::MissionSpec,
+    key: String,
+    hash: u64,
+}
+
+/// A scenario resolved: its fitment and run options, and what it compiles (shared by the
+/// scenarios whose options select the same truck and mission).
+struct Resolved {
+    fitment: FitmentSpec,
+    options: tyreopt::scenario::Options,
+    part: Arc<Part>,
+}
+
+/// How many distinct compile parts a resolver remembers (a study has a handful per thread;
+/// one with a mission dict per scenario would only fill it).
+const PART_MEMO_MAX: usize = 256;
+
+/// A pool thread's spec cache and its memo of compile parts by the options that select them:
+/// a scenario whose truck and mission options equal an earlier one's reads only its tyres.
+#[derive(Default)]
+struct Resolver {
+    cache: SpecCache,
+    parts: HashMap<u64, Vec<(Opts, Arc<Part>)>>,
+    remembered: usize,
+}
+
+impl Resolver {
+    fn resolve(&mut self, o: &Opts) -> Res<Resolved> {
+        let h = o.compile_part_hash();
+        let hit = self
+            .parts
+            .get(&h)
+            .and_then(|v| v.iter().find(|(p, _)| p.same_compile_part(o)))
+            .map(|(_, part)| part.clone());
+        if let Some(part) = hit {
+            let (fitment, options) = o.fitment_part(&mut self.cache, &part.mission)?;
+            return Ok(Resolved {
+                fitment,
+                options,
+                part,
+            });
+        }
+        let s = o.scenario(&mut self.cache)?;
+        let key = json(&(&s.truck, &s.mission))?;
+        let mut kh = opts::WordHash::default();
+        kh.bytes(0, key.as_bytes());
+        let part = Arc::new(Part {
+            truck: s.truck,
+            mission: s.mission,
+            key,
+            hash: kh.0,
+        });
+        if self.remembered < PART_MEMO_MAX {
+            self.remembered += 1;
+            self.parts
+                .entry(h)
+                .or_default()
+                .push((o.clone(), part.clone()));
+        }
+        Ok(Resolved {
+            fitment: s.fitment,
+            options: s.options,
+            part,
+        })
+    }
+}
+
 /// Evaluate many scenarios: each (truck, mission) is compiled once, then every scenario is
 /// evaluated in parallel; results in input order, the same at any thread count. Everything
-/// but the grouping's hash-map runs on the pool: the specs are resolved (each task with its
-/// own cache of parsed dicts) and each scenario's (truck, mission) key written in parallel.
+/// but the grouping's hash-map runs on the pool: the specs are resolved (each pool thread
+/// with its own cache of parsed dicts and memo of compile parts, so the scenarios of one
+/// truck and mission resolve and key them once per thread) in parallel.
 fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Arc<Report>>> {
-    use std::hash::{Hash, Hasher};
     let t = Instant::now();
     let cpu = pool_cpu();
-    // One cache per pool thread (each locked by its own thread only): a task's cache would be
+    // One resolver per pool thread (each locked by its own thread only): a task's would be
     // made again for every piece rayon splits the work into.
-    let caches: Vec<std::sync::Mutex<SpecCache>> = (0..rayon::current_num_threads())
+    let resolvers: Vec<std::sync::Mutex<Resolver>> = (0..rayon::current_num_threads())
         .map(|_| std::sync::Mutex::default())
         .collect();
-    // (scenario, its compile key's hash, the key)
-    let scen: Vec<Res<(Scenario, u64, String)>> = opts
+    let scen: Vec<Res<Resolved>> = opts
         .par_iter()
         .enumerate()
         .with_min_len(8)
         .map(|(i, o)| {
-            let c = rayon::current_thread_index().unwrap_or(0) % caches.len();
-            let mut cache = caches[c].lock().unwrap_or_else(|e| e.into_inner());
-            let s = o
-                .scenario(&mut cache)
-                .map_err(|e| Fail::from(e).prefixed(&format!("scenarios[{i}]")))?;
-            drop(cache);
-            let k = json(&(&s.truck, &s.mission))?;
-            let mut h = std::hash::DefaultHasher::new();
-            k.hash(&mut h);
-            Ok((s, h.finish(), k))
+            let c = rayon::current_thread_index().unwrap_or(0) % resolvers.len();
+            let mut r = resolvers[c].lock().unwrap_or_else(|e| e.into_inner());
+            r.resolve(o)
+                .map_err(|e| e.prefixed(&format!("scenarios[{i}]")))
         })
         .collect();
     // The first failure in input order, as a serial loop would stop at.
-    let scen: Vec<(Scenario, u64, String)> = scen.into_iter().collect::<Res<_>>()?;
+    let scen: Vec<Resolved> = scen.into_iter().collect::<Res<_>>()?;
+    drop(resolvers);
     ph.resolve = t.elapsed().as_secs_f64();
     ph.resolve_cpu = pool_cpu() - cpu;
     let t = Instant::now();
-    let (group, first) = group_by_key(&scen);
-    // The keys freed on the pool too (thousands of kB-long strings).
-    let scen: Vec<Scenario> = scen.into_par_iter().map(|(s, _, _)| s).collect();
+    let keys: Vec<(u64, &str)> = scen
+        .iter()
+        .map(|s| (s.part.hash, s.part.key.as_str()))
+        .collect();
+    let (group, first) = group_by_key(&keys);
+    drop(keys);
     ph.group = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let busy = AtomicU64::new(0);
@@ -551,8 +621,8 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Arc<Report>>> {
         .par_iter()
         .map(|&i| {
             let t = Instant::now();
-            let s = &scen[i];
-            let c = tyreopt::compile(&loader.truck(&s.truck)?, &loader.mission(&s.mission)?);
+            let p = &scen[i].part;
+            let c = tyreopt::compile(&loader.truck(&p.truck)?, &loader.mission(&p.mission)?);
             add_ns(&busy, t);
             Ok(c?)
         })
@@ -578,7 +648,7 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Arc<Report>>> {
     ph.evaluate_busy = busy.load(Ordering::Relaxed) as f64 * 1e-9;
     ph.evaluate_cpu = pool_cpu() - cpu;
     let t = Instant::now();
-    // The specs freed on the pool (each scenario's truck, tyres and mission), not serially.
+    // The specs freed on the pool (each scenario's tyres, each compile part), not serially.
     scen.into_par_iter().for_each(drop);
     drop(compiled);
     let r = results

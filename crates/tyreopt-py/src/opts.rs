@@ -18,6 +18,32 @@ pub enum Source {
     Json(String),
 }
 
+/// A fast non-cryptographic hash, a word at a time (for grouping options; equality is
+/// always checked after it).
+#[derive(Default)]
+pub struct WordHash(pub u64);
+
+impl WordHash {
+    pub fn word(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    /// `tag`, the length, then the bytes 8 at a time.
+    pub fn bytes(&mut self, tag: u64, b: &[u8]) {
+        self.word(tag);
+        self.word(b.len() as u64);
+        let mut it = b.chunks_exact(8);
+        for c in &mut it {
+            self.word(u64::from_le_bytes([
+                c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7],
+            ]));
+        }
+        let mut last = [0u8; 8];
+        last[..it.remainder().len()].copy_from_slice(it.remainder());
+        self.word(u64::from_le_bytes(last));
+    }
+}
+
 /// The scenario keyword arguments (`tyreopt evaluate` flags; units as there).
 #[derive(Debug, Clone, Default)]
 pub struct Opts {
@@ -696,6 +722,104 @@ impl Opts {
             &missions,
             &self.mission,
         )?;
+        Ok(Specs {
+            truck,
+            tyres,
+            missions,
+            options: self.options(),
+        })
+    }
+
+    /// The one scenario of `tyreopt evaluate`: the first tyre on every axle, but `steer_tyre`
+    /// on the steer axle, `drive_tyre` on the drive axle and `trailer_tyre` on the
+    /// semitrailer's (default: the drive tyre) when given; the first mission.
+    pub fn scenario(&self, cache: &mut SpecCache) -> tyreopt::Result<tyreopt::Scenario> {
+        let s = self.resolve(cache, false)?;
+        let fitment = self.fitment(cache, &s.tyres)?;
+        let mission = s
+            .missions
+            .into_iter()
+            .next()
+            .ok_or_else(|| invalid("mission", "no mission given"))?;
+        Ok(tyreopt::Scenario {
+            truck: s.truck,
+            fitment,
+            mission,
+            options: s.options,
+        })
+    }
+
+    /// Whether `self` and `o` select the same truck and mission, option by option (floats by
+    /// their bits): then they resolve to the same compile part. (Options that differ may still
+    /// resolve to equal ones, e.g. a file and a dict of its contents.)
+    pub fn same_compile_part(&self, o: &Opts) -> bool {
+        let bits = |x: Option<f64>| x.map(f64::to_bits);
+        self.truck == o.truck
+            && self.vehicle == o.vehicle
+            && self.mission == o.mission
+            && self.road == o.road
+            && bits(self.payload_kg) == bits(o.payload_kg)
+            && self.load == o.load
+            && bits(self.constant_speed_kmh) == bits(o.constant_speed_kmh)
+            && bits(self.road_height_scale) == bits(o.road_height_scale)
+            && self.roughness == o.roughness
+            && self.shift == o.shift
+            && bits(self.step_m) == bits(o.step_m)
+    }
+
+    /// A hash of what [`Opts::same_compile_part`] compares (word at a time over the texts).
+    pub fn compile_part_hash(&self) -> u64 {
+        let mut h = WordHash::default();
+        let src = |h: &mut WordHash, s: &Source| match s {
+            Source::Path(p) => h.bytes(1, p.as_os_str().as_encoded_bytes()),
+            Source::Json(j) => h.bytes(2, j.as_bytes()),
+        };
+        match &self.truck {
+            Some(t) => src(&mut h, t),
+            None => h.word(0),
+        }
+        h.bytes(3, self.vehicle.as_deref().unwrap_or("").as_bytes());
+        for m in &self.mission {
+            src(&mut h, m);
+        }
+        h.bytes(4, self.road.as_deref().unwrap_or("").as_bytes());
+        h.bytes(5, self.roughness.as_deref().unwrap_or("").as_bytes());
+        for x in [
+            self.payload_kg,
+            self.constant_speed_kmh,
+            self.road_height_scale,
+            self.step_m,
+        ] {
+            h.word(x.map_or(1, |x| x.to_bits() ^ 0x9e37_79b9));
+        }
+        h.word(self.load.map_or(0, |l| l as u64 + 1));
+        h.word(self.shift.map_or(0, |s| s as u64 + 1));
+        h.0
+    }
+
+    /// The fitment and run options of these options on `mission` (what they compile to,
+    /// resolved before from options with the same [`Opts::same_compile_part`]): the tyres
+    /// read and checked against the mission's currency exactly as [`Opts::scenario`] does.
+    pub fn fitment_part(
+        &self,
+        cache: &mut SpecCache,
+        mission: &MissionSpec,
+    ) -> tyreopt::Result<(FitmentSpec, Options)> {
+        let tyres = match &self.tyre {
+            Some(s) => cache.tyres(s)?,
+            None => cache.default_tyres()?,
+        };
+        check_currencies(
+            &tyres,
+            &source_name(self.tyre.as_ref(), "<tyre dict>", "embedded:tyres.toml"),
+            std::slice::from_ref(mission),
+            &self.mission,
+        )?;
+        Ok((self.fitment(cache, &tyres)?, self.options()))
+    }
+
+    /// The run options (RRC model, policy and samples).
+    fn options(&self) -> Options {
         let mut options = Options::default();
         if let Some(m) = self.rrc_model {
             options.rrc_model = m;
@@ -706,21 +830,13 @@ impl Opts {
         if let Some(p) = &self.rrc_samples {
             options.rrc_samples = Some(p.clone());
         }
-        Ok(Specs {
-            truck,
-            tyres,
-            missions,
-            options,
-        })
+        options
     }
 
-    /// The one scenario of `tyreopt evaluate`: the first tyre on every axle, but `steer_tyre`
-    /// on the steer axle, `drive_tyre` on the drive axle and `trailer_tyre` on the
-    /// semitrailer's (default: the drive tyre) when given; the first mission.
-    pub fn scenario(&self, cache: &mut SpecCache) -> tyreopt::Result<tyreopt::Scenario> {
-        let s = self.resolve(cache, false)?;
-        let tyre = s
-            .tyres
+    /// The tyre per axle position: the first of `tyres` (the `tyre` option's), unless the
+    /// steer, drive or trailer tyre is given.
+    fn fitment(&self, cache: &mut SpecCache, tyres: &[TyreSpec]) -> tyreopt::Result<FitmentSpec> {
+        let tyre = tyres
             .first()
             .cloned()
             .ok_or_else(|| invalid("tyre", "no tyre given"))?;
@@ -739,20 +855,10 @@ impl Opts {
         let rear = one(&self.drive_tyre, "drive_tyre")?.unwrap_or_else(|| tyre.clone());
         let front = one(&self.steer_tyre, "steer_tyre")?.unwrap_or(tyre);
         let trailer = one(&self.trailer_tyre, "trailer_tyre")?;
-        let mission = s
-            .missions
-            .into_iter()
-            .next()
-            .ok_or_else(|| invalid("mission", "no mission given"))?;
-        Ok(tyreopt::Scenario {
-            truck: s.truck,
-            fitment: FitmentSpec {
-                front,
-                rear,
-                trailer,
-            },
-            mission,
-            options: s.options,
+        Ok(FitmentSpec {
+            front,
+            rear,
+            trailer,
         })
     }
 }
