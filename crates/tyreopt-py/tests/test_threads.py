@@ -34,6 +34,31 @@ def test_evaluate_many_order_and_thread_count_independent():
         assert r.subject.tyre == s["tyre"]["name"]
 
 
+def test_scenarios_sharing_a_truck_and_mission():
+    """Scenarios that select the same truck and mission resolve them once per thread; each
+    report is still its own scenario's, whatever else differs (payload, step, load, shift,
+    vehicle, tyres), and a tyre's error on a known truck and mission is the one-by-one one."""
+    t = tyreopt.default_tyres()
+    m = tyreopt.default_missions()[0]
+    base = {"mission": m, "step_m": 200.0}
+    sc = [dict(base, tyre=t[0]), dict(base, tyre=t[1]), dict(base, tyre=t[0], payload_kg=3000.0),
+          dict(base, tyre=t[2], steer_tyre=t[0]), dict(base, tyre=t[1], step_m=100.0),
+          dict(base, tyre=t[1], load="solid"), dict(base, tyre=t[2], shift="fuel-optimal"),
+          dict(base, tyre=t[2], vehicle="tractor-semitrailer-40t", trailer_tyre=t[1]),
+          dict(base, tyre=t[0]), dict(base, tyre=t[1], payload_kg=3000.0)]
+    for k in (1, 2):
+        got = tyreopt.evaluate_many(sc, threads=k)
+        assert [g.to_json() for g in got] == [tyreopt.evaluate(**s).to_json() for s in sc]
+    assert got[2].subject.payload_kg == 3000.0 and got[7].axles[2]["tyre"] == t[1]["name"]
+    usd = dict(t[1], currency="USD")
+    bad = sc[:3] + [dict(base, tyre=usd)]
+    with pytest.raises(tyreopt.InputError) as one:
+        tyreopt.evaluate(**bad[3])
+    with pytest.raises(tyreopt.InputError) as many:
+        tyreopt.evaluate_many(bad, threads=1)
+    assert str(many.value) == f"scenarios[3]: {one.value}"
+
+
 def test_dicts_read_as_json_dumps_reads_them():
     """Option dicts are read in Rust (json.dumps only for what that does not take): the same
     reports for numpy floats, tuples for lists, ints for floats, sub-dicts shared by shallow
