@@ -545,7 +545,7 @@ impl Resolver {
             .and_then(|v| v.iter().find(|(p, _)| p.same_compile_part(o)))
             .map(|(_, part)| part.clone());
         if let Some(part) = hit {
-            let (fitment, options) = o.fitment_part(&mut self.cache, &part.mission)?;
+            let (fitment, options) = o.fitment_part(&mut self.cache, &part.truck, &part.mission)?;
             return Ok(Resolved {
                 fitment,
                 options,
@@ -729,6 +729,22 @@ fn _last_evaluate_many_phases() -> HashMap<&'static str, f64> {
     ])
 }
 
+/// `what` (select, optimize, fleet) ranks or designs one tyre for every position: a
+/// per-position tyre option would be ignored, so it is refused (the CLI's commands take them).
+fn no_positions(o: &Opts, what: &str) -> Res<()> {
+    match o.position_keys().first() {
+        Some(k) => Err(Fail::from(invalid(
+            k,
+            format!(
+                "tyreopt.{what} does not take per-position tyres (the CLI's `tyreopt {what} \
+                 --{}` does); evaluate such fitments with evaluate or evaluate_many",
+                k.replace('_', "-")
+            ),
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// A tyre `compare` could not evaluate on a mission (an input error of the tyre there, e.g.
 /// outside the RRC surrogate's region), as the CLI lists it.
 #[derive(Serialize)]
@@ -750,7 +766,15 @@ fn compare(
 ) -> PyResult<(Vec<NativeReport>, String)> {
     let o = parse_kw(kwargs, &[])?;
     let (rs, failed) = run_detached(py, None, move || {
-        let s = o.resolve(&mut SpecCache::default(), true)?;
+        let mut cache = SpecCache::default();
+        let s = o.resolve(&mut cache, true)?;
+        o.check_free_position(&s.truck, "the compared tyres")?;
+        // each tyre at the positions without their own tyre option, as the CLI's compare
+        let fitments = s
+            .tyres
+            .iter()
+            .map(|t| o.fitment_with(&mut cache, t.clone()))
+            .collect::<tyreopt::Result<Vec<FitmentSpec>>>()?;
         let loader = Loader::shared();
         let truck = loader.truck(&s.truck)?;
         let rrc = loader.rrc_setup(&s.options)?;
@@ -758,15 +782,10 @@ fn compare(
         let mut failed = Vec::new();
         for m in &s.missions {
             let c = tyreopt::compile(&truck, &loader.mission(m)?)?;
-            let results: Vec<(usize, tyreopt::Result<Report>)> = s
-                .tyres
+            let results: Vec<(usize, tyreopt::Result<Report>)> = fitments
                 .par_iter()
                 .enumerate()
-                .map(|(i, t)| {
-                    let r = Fitment::new(&FitmentSpec::same(t.clone()), &rrc)
-                        .and_then(|f| c.evaluate(&f));
-                    (i, r)
-                })
+                .map(|(i, f)| (i, Fitment::new(f, &rrc).and_then(|f| c.evaluate(&f))))
                 .collect();
             let mut rs: Vec<(usize, Report)> = Vec::new();
             for (i, r) in results {
@@ -820,15 +839,19 @@ fn sweep(
     let o = parse_kw(kwargs, &[])?;
     let pts = run_detached(py, None, move || {
         let p = SweepParam::parse(&param)?;
-        let s = o.resolve(&mut SpecCache::default(), false)?;
+        let mut cache = SpecCache::default();
+        let s = o.resolve(&mut cache, false)?;
         let base_tyre = s
             .tyres
             .first()
             .cloned()
             .ok_or_else(|| invalid("tyre", "no tyre given"))?;
+        // the per-position tyre options at their positions, as the CLI's sweep
+        o.check_positions(&s.truck)?;
+        let fitment = o.fitment_with(&mut cache, base_tyre)?;
         let base = Scenario {
             truck: s.truck,
-            fitment: FitmentSpec::same(base_tyre),
+            fitment,
             mission: s
                 .missions
                 .into_iter()
@@ -935,6 +958,7 @@ fn select(
     let cat = catalogue_arg(catalogue)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
+        no_positions(&o, "select")?;
         if cat.is_some() && o.tyre.is_some() {
             return Err(Fail::from(invalid(
                 "catalogue",
@@ -1021,6 +1045,7 @@ fn optimize(
 ) -> PyResult<String> {
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
+        no_positions(&o, "optimize")?;
         let s = o.resolve(&mut SpecCache::default(), false)?;
         let loader = Loader::shared();
         let rrc = loader.rrc_setup(&s.options)?;
@@ -1111,6 +1136,7 @@ fn fleet(
     let cat = catalogue_arg(catalogue)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
+        no_positions(&o, "fleet")?;
         let tyres = catalogue_of(cat.as_ref())?;
         let s = o.resolve(&mut SpecCache::default(), false)?;
         let loader = Loader::shared();
@@ -1144,6 +1170,9 @@ fn resolve(
     let cat = catalogue_arg(catalogue)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
+        if fleet {
+            no_positions(&o, "fleet")?;
+        }
         let s = o.resolve(&mut SpecCache::default(), false)?;
         let missions = if fleet {
             fleet_missions(&o, &s)

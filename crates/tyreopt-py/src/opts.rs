@@ -735,6 +735,7 @@ impl Opts {
     /// semitrailer's (default: the drive tyre) when given; the first mission.
     pub fn scenario(&self, cache: &mut SpecCache) -> tyreopt::Result<tyreopt::Scenario> {
         let s = self.resolve(cache, false)?;
+        self.check_positions(&s.truck)?;
         let fitment = self.fitment(cache, &s.tyres)?;
         let mission = s
             .missions
@@ -803,6 +804,7 @@ impl Opts {
     pub fn fitment_part(
         &self,
         cache: &mut SpecCache,
+        truck: &TruckSpec,
         mission: &MissionSpec,
     ) -> tyreopt::Result<(FitmentSpec, Options)> {
         let tyres = match &self.tyre {
@@ -815,6 +817,7 @@ impl Opts {
             std::slice::from_ref(mission),
             &self.mission,
         )?;
+        self.check_positions(truck)?;
         Ok((self.fitment(cache, &tyres)?, self.options()))
     }
 
@@ -840,6 +843,60 @@ impl Opts {
             .first()
             .cloned()
             .ok_or_else(|| invalid("tyre", "no tyre given"))?;
+        self.fitment_with(cache, tyre)
+    }
+
+    /// A trailer tyre needs a semitrailer (as the CLI's `--trailer-tyre`).
+    pub fn check_positions(&self, truck: &TruckSpec) -> tyreopt::Result<()> {
+        if self.trailer_tyre.is_some() && truck.semitrailer.is_none() {
+            return Err(invalid(
+                "trailer_tyre",
+                "this vehicle has no semitrailer; a rigid takes steer_tyre and drive_tyre (a \
+                 semitrailer: vehicle=\"tractor-semitrailer-40t\" or a truck with [semitrailer])",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The per-position tyre options given, by name.
+    pub fn position_keys(&self) -> Vec<&'static str> {
+        [
+            ("steer_tyre", self.steer_tyre.is_some()),
+            ("drive_tyre", self.drive_tyre.is_some()),
+            ("trailer_tyre", self.trailer_tyre.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(k, given)| given.then_some(k))
+        .collect()
+    }
+
+    /// A study varies its tyres at the positions without their own option (as the CLI's
+    /// compare and sweep): there must be one (`what` names the study's tyres).
+    pub fn check_free_position(&self, truck: &TruckSpec, what: &str) -> tyreopt::Result<()> {
+        self.check_positions(truck)?;
+        let trailer_fixed = truck.semitrailer.is_none() || self.trailer_tyre.is_some();
+        if self.steer_tyre.is_some() && self.drive_tyre.is_some() && trailer_fixed {
+            let keys = self.position_keys();
+            return Err(invalid(
+                keys[0],
+                format!(
+                    "{} fix every position: nothing is left for {what}; drop one (evaluate runs \
+                     this fitment as it is)",
+                    keys.join(", ")
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `tyre` at every position without its own tyre option (the steer, drive and, with a
+    /// semitrailer checked by [`Opts::check_positions`], trailer tyre options' tyres at
+    /// theirs).
+    pub fn fitment_with(
+        &self,
+        cache: &mut SpecCache,
+        tyre: TyreSpec,
+    ) -> tyreopt::Result<FitmentSpec> {
         let mut one = |src: &Option<Source>, key: &str| -> tyreopt::Result<Option<TyreSpec>> {
             match src {
                 Some(src) => Ok(Some(

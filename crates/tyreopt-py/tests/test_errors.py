@@ -94,3 +94,19 @@ def test_errors_pickle():
     assert str(back) == str(e.value)
     m = pickle.loads(pickle.dumps(tyreopt.ModelError("no root")))
     assert type(m) is tyreopt.ModelError and str(m) == "no root"
+
+
+def test_per_position_tyres_where_they_do_not_apply():
+    """A trailer tyre on a rigid, every position fixed for compare, and per-position tyres
+    for the studies that rank or design one tyre for all positions are refused, never
+    ignored."""
+    t = tyreopt.default_tyres()
+    with pytest.raises(tyreopt.InputError, match=r"^trailer_tyre: this vehicle has no semitrailer"):
+        tyreopt.evaluate(trailer_tyre=t[2], step_m=200)
+    with pytest.raises(tyreopt.InputError, match=r"^scenarios\[1\]: trailer_tyre: this vehicle"):
+        tyreopt.evaluate_many([{"step_m": 200}, {"trailer_tyre": t[2], "step_m": 200}])
+    with pytest.raises(tyreopt.InputError, match="nothing is left for the compared tyres"):
+        tyreopt.compare(steer_tyre=t[1], drive_tyre=t[0], step_m=200)
+    for f in (tyreopt.select, tyreopt.optimize, tyreopt.fleet):
+        with pytest.raises(tyreopt.InputError, match=r"^steer_tyre: tyreopt\.\w+ does not take"):
+            f(steer_tyre=t[1], step_m=200)

@@ -74,6 +74,24 @@ def test_compare_frame_equals_cli():
             assert row[k] == v, k
 
 
+def test_compare_and_sweep_take_per_position_tyres_as_the_cli():
+    """compare puts each tyre at the positions without their own tyre option (the CLI's
+    `compare --steer-tyre`), sweep keeps the given positions' tyres at every point."""
+    t = tyreopt.default_tyres()
+    df = tyreopt.compare(steer_tyre=t[1], step_m=200)
+    cli = cli_json("compare", "--format", "json", "--steer-tyre", "Tyre 2", "--step-m", "200")
+    assert list(df["subject.tyre"]) == [c["subject"]["tyre"] for c in cli]
+    assert df["subject.tyre"][0] == "Tyre 2 + Tyre 3"
+    for (_, row), c in zip(df.iterrows(), cli):
+        for k, v in tyreopt.flatten(c).items():
+            assert same(row[k], v), k
+    sw = tyreopt.sweep("payload", start=0, stop=8000, steps=2, steer_tyre=t[1], step_m=200)
+    for _, row in sw.iterrows():
+        one = tyreopt.evaluate(payload_kg=row["value"], steer_tyre=t[1], step_m=200)
+        assert row["subject.tyre"] == one.subject.tyre == "Tyre 2 + Tyre 1"
+        assert row["cost.total_per_100km"] == one.cost.total_per_100km
+
+
 # The CLI's `select --format json` row keys and where the same number is in the report.
 SELECT_FROM_REPORT = {
     "total_per_100km": "cost.total_per_100km",

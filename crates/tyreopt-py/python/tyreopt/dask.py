@@ -230,8 +230,8 @@ def _rank_mission(catalogue: list[dict[str, Any]], mission: dict[str, Any],
 
 
 # Options applied to the missions and the truck when they are resolved (not again on the
-# workers: they get the resolved truck and missions), and the per-position tyres (unused by
-# the ranking, as by ``tyreopt fleet``).
+# workers: they get the resolved truck and missions), and the tyre options (the resolve call
+# refuses per-position tyres for the fleet, as tyreopt.fleet does).
 _MISSION_KEYS = ("mission", "road", "payload_kg", "load", "constant_speed_kmh",
                  "road_height_scale", "roughness", "step_m", "tyre", "steer_tyre",
                  "drive_tyre", "rear_tyre", "trailer_tyre", "vehicle", "truck", "shift")
