@@ -86,6 +86,40 @@ fn parse_kw(kw: Option<&Bound<'_, PyDict>>, extra: &[&str]) -> PyResult<Opts> {
     Ok(opts::parse(kw, extra)?.map_err(Fail::from)?)
 }
 
+/// The most rayon threads a call may ask for (a typo such as 100000 would start them all).
+const MAX_THREADS: i64 = 1024;
+
+/// The fleet's mission weights as given from Python: None or a sequence of numbers.
+fn weights_arg(w: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<f64>>> {
+    match w {
+        None => Ok(None),
+        Some(w) if w.is_none() => Ok(None),
+        Some(w) if w.cast::<pyo3::types::PyString>().is_ok() => Err(weights_err()),
+        Some(w) => w.extract::<Vec<f64>>().map(Some).map_err(|_| weights_err()),
+    }
+}
+
+fn weights_err() -> PyErr {
+    InputError::new_err("fleet.weights: must be a list of numbers, one per mission (or None)")
+}
+
+/// `threads` as given from Python (None: all cores), checked into 1..=[`MAX_THREADS`].
+fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(n) if (1..=MAX_THREADS).contains(&n) => Ok(Some(n as usize)),
+        Some(n) => Err(InputError::new_err(format!(
+            "threads: must be an integer from 1 to {MAX_THREADS} or None (all cores), got {n}"
+        ))),
+    }
+}
+
+/// A count or seed option as given from Python, checked to be >= 0.
+fn non_negative(key: &str, v: i64) -> PyResult<usize> {
+    usize::try_from(v)
+        .map_err(|_| InputError::new_err(format!("{key}: must be an integer >= 0, got {v}")))
+}
+
 fn kw_get<'py>(kw: Option<&Bound<'py, PyDict>>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
     match kw {
         Some(d) => Ok(d.get_item(key)?.filter(|v| !v.is_none())),
@@ -158,10 +192,16 @@ impl NativeReport {
     }
 
     fn compact_json(&self, py: Python<'_>) -> PyResult<std::borrow::Cow<'_, str>> {
+        // A received text is handed on as it came, once it has decoded as a report (so a
+        // damaged one is an InputError here too, not a JSON error or a wrong value later).
         match &self.received {
             Received::None => {}
-            Received::Text(t) => return Ok((&**t).into()),
+            Received::Text(t) => {
+                self.get(py)?;
+                return Ok((&**t).into());
+            }
             Received::Packed(p, i) => {
+                self.get(py)?;
                 let (p, i) = (p.clone(), *i);
                 return py
                     .detach(move || p.text(i))
@@ -667,8 +707,9 @@ fn evaluate_scenarios(opts: &[Opts], ph: &mut Phases) -> Res<Vec<Arc<Report>>> {
 fn evaluate_many(
     py: Python<'_>,
     scenarios: &Bound<'_, PyList>,
-    threads: Option<usize>,
+    threads: Option<i64>,
 ) -> PyResult<Vec<NativeReport>> {
+    let threads = threads_arg(threads)?;
     let t = Instant::now();
     let cpu = thread_cpu_ns();
     let mut opts = Vec::with_capacity(scenarios.len());
@@ -833,9 +874,10 @@ fn sweep(
     param: String,
     start: Option<f64>,
     stop: Option<f64>,
-    steps: usize,
+    steps: i64,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Vec<(f64, NativeReport)>> {
+    let steps = non_negative("steps", steps)?;
     let o = parse_kw(kwargs, &[])?;
     let pts = run_detached(py, None, move || {
         let p = SweepParam::parse(&param)?;
@@ -1036,13 +1078,17 @@ struct ParetoRow<'a> {
 #[pyo3(signature = (starts=16, seed=2013, max_evals=150, pareto=false, points=8, **kwargs))]
 fn optimize(
     py: Python<'_>,
-    starts: usize,
-    seed: u64,
-    max_evals: usize,
+    starts: i64,
+    seed: i64,
+    max_evals: i64,
     pareto: bool,
-    points: usize,
+    points: i64,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<String> {
+    let starts = non_negative("starts", starts)?;
+    let seed = non_negative("seed", seed)? as u64;
+    let max_evals = non_negative("max_evals", max_evals)?;
+    let points = non_negative("points", points)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
         no_positions(&o, "optimize")?;
@@ -1130,9 +1176,10 @@ fn fleet_missions(o: &Opts, s: &opts::Specs) -> Vec<tyreopt::MissionSpec> {
 fn fleet(
     py: Python<'_>,
     catalogue: Option<&Bound<'_, PyAny>>,
-    weights: Option<Vec<f64>>,
+    weights: Option<&Bound<'_, PyAny>>,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<String> {
+    let weights = weights_arg(weights)?;
     let cat = catalogue_arg(catalogue)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
@@ -1202,7 +1249,8 @@ fn resolve(
 /// `resolve(fleet=True)` gives it). Returns the weights.
 #[pyfunction]
 #[pyo3(signature = (weights, missions))]
-fn fleet_check(weights: Option<Vec<f64>>, missions: String) -> PyResult<Vec<f64>> {
+fn fleet_check(weights: Option<&Bound<'_, PyAny>>, missions: String) -> PyResult<Vec<f64>> {
+    let weights = weights_arg(weights)?;
     let missions: Vec<tyreopt::MissionSpec> =
         serde_json::from_str(&missions).map_err(|e| ModelError::new_err(e.to_string()))?;
     let n = missions.len();
@@ -1347,8 +1395,9 @@ impl NativeModel {
         &self,
         py: Python<'_>,
         tyres: &Bound<'_, PyList>,
-        threads: Option<usize>,
+        threads: Option<i64>,
     ) -> PyResult<Vec<NativeReport>> {
+        let threads = threads_arg(threads)?;
         let srcs = tyres
             .iter()
             .enumerate()
@@ -1443,7 +1492,10 @@ fn vehicle_names() -> Vec<&'static str> {
 
 /// An embedded vehicle as JSON of the truck TOML's shape.
 #[pyfunction]
-fn vehicle(py: Python<'_>, name: String) -> PyResult<String> {
+fn vehicle(py: Python<'_>, name: &Bound<'_, PyAny>) -> PyResult<String> {
+    let name: String = name
+        .extract()
+        .map_err(|_| InputError::new_err("vehicle: must be a string, a name vehicles() lists"))?;
     run_detached(py, None, move || {
         json(&tyreopt::scenario::embedded_vehicle(&name)?)
     })

@@ -233,6 +233,10 @@ fn write_value<'py>(
         return write_json_array(l.iter(), out, depth, nested);
     } else if let Ok(t) = v.cast_exact::<PyTuple>() {
         return write_json_array(t.iter(), out, depth, nested);
+    } else if let Some(item) = numpy_item(v)? {
+        // a NumPy scalar (np.float32, np.int64, np.bool_, ... as DataFrame values are): its
+        // Python value
+        return write_value(&item, out, depth, nested);
     } else if let Ok(d) = v.cast_exact::<PyDict>() {
         out.push(b'{');
         for (i, (k, it)) in d.iter().enumerate() {
@@ -258,6 +262,26 @@ fn write_value<'py>(
         return Ok(false);
     }
     Ok(true)
+}
+
+/// The Python value of a NumPy scalar (its `item()`: a bool, int or float), else None.
+fn numpy_item<'py>(v: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'py, PyAny>>> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyTypeMethods};
+    let t = v.get_type();
+    let numpy = t
+        .module()
+        .is_ok_and(|m| m.to_str().is_ok_and(|m| m == "numpy"));
+    if !numpy || !v.hasattr("item")? {
+        return Ok(None);
+    }
+    // (an array of more than one value has no single item: not JSON-like, as json.dumps says)
+    let Ok(it) = v.call_method0("item") else {
+        return Ok(None);
+    };
+    let plain = it.cast_exact::<PyBool>().is_ok()
+        || it.cast_exact::<PyInt>().is_ok()
+        || it.cast_exact::<PyFloat>().is_ok();
+    Ok(plain.then_some(it))
 }
 
 /// A truck/tyre/mission argument: a path (str or os.PathLike) or a dict (tyres: also a list).
@@ -296,7 +320,8 @@ fn source_with<'py>(
 }
 
 fn number(key: &str, v: &Bound<'_, PyAny>) -> std::result::Result<f64, Error> {
-    if v.cast::<PyString>().is_ok() {
+    // (True is an int to Python, not a mass or a speed)
+    if v.cast::<PyString>().is_ok() || v.cast::<pyo3::types::PyBool>().is_ok() {
         return Err(invalid(key, "must be a number"));
     }
     v.extract::<f64>()
@@ -373,8 +398,15 @@ pub fn parse_with<'py>(
         let k = match k.cast_into::<PyString>() {
             Ok(k) => k,
             Err(e) => {
-                let s: String = e.into_inner().extract()?;
-                PyString::new(kw.py(), &s)
+                let k = e.into_inner();
+                return Ok(Err(invalid(
+                    "options",
+                    format!(
+                        "option names must be strings, got {} {}",
+                        k.get_type().name()?,
+                        k.repr()?
+                    ),
+                )));
             }
         };
         let key: &str = k.to_str()?;

@@ -187,8 +187,11 @@ impl Packed {
         String::from_utf8(out).map_err(|e| format!("packed reports: {e}"))
     }
 
-    /// A chunk from its bytes; every count, index and template is checked, so a bad blob is
-    /// an error here and never a wrong text later.
+    /// A chunk from its bytes: every count, index, tag and number (finite) is checked and
+    /// the templates are UTF-8, so a bad blob is an error here, never a panic or a number
+    /// serde_json could not have written. (No checksum: a flipped bit inside a template or
+    /// value goes unseen, as in any pickle; a text that no longer decodes as a report is an
+    /// error when it is first used.)
     pub fn decode(raw: Vec<u8>) -> Result<Packed, String> {
         let bad = |what: &str| format!("packed reports: {what}");
         let mut r = Reader { buf: &raw, at: 0 };
@@ -236,13 +239,16 @@ impl Packed {
         }
         let vals_at = r.at;
         let vals = r.take(m.checked_mul(8).ok_or_else(|| bad("size"))?)?;
-        // An f32 is stored in the low 4 bytes.
-        let f32_ok = tags
-            .iter()
-            .zip(vals.chunks_exact(8))
-            .all(|(&t, v)| t != 3 || v[4..] == [0, 0, 0, 0]);
-        if !f32_ok {
-            return Err(bad("an f32 value wider than 32 bits"));
+        // An f32 is stored in the low 4 bytes; floats are finite (serde_json writes a
+        // non-finite one as null, never as a number).
+        for (&t, v) in tags.iter().zip(vals.chunks_exact(8)) {
+            let bits = u64::from_le_bytes([v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]]);
+            match Num::from_parts(t, bits) {
+                None => return Err(bad("an f32 value wider than 32 bits")),
+                Some(Num::F64(x)) if !x.is_finite() => return Err(bad("a non-finite number")),
+                Some(Num::F32(x)) if !x.is_finite() => return Err(bad("a non-finite number")),
+                Some(_) => {}
+            }
         }
         if r.at != raw.len() {
             return Err(bad("trailing bytes"));

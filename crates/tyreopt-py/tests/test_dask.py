@@ -178,6 +178,28 @@ def test_grouping_by_compile_part():
         tdask._grouped([sc[0], "LongHaul"])
 
 
+def test_changed_files_are_read_again(client, tmp_path):
+    """The same scenarios submitted again after a file they name changed are computed again
+    (the task keys are not a hash of the scenarios), while the first run's futures live."""
+    path = tmp_path / "mission.toml"
+    text = (DATA / "missions" / "longhaul.toml").read_text()
+    path.write_text(text)
+    sc = [{"mission": str(path), "step_m": 200, "tyre": t} for t in tyreopt.default_tyres()]
+    first = tdask.submit_many(client, sc, chunk_size=2)
+    before = [r for part in client.gather(first) for r in part]
+    path.write_text(text.replace("payload_kg = 11000.0", "payload_kg = 2000.0"))
+    os.utime(path, (time.time() + 5, time.time() + 5))
+    after = tdask.evaluate_many(client, sc, chunk_size=2)
+    assert {r.subject.payload_kg for r in before} == {11000.0}
+    assert {r.subject.payload_kg for r in after} == {2000.0}
+    assert texts(after) == texts(tyreopt.evaluate_many(sc))
+    del first
+
+
 def test_chunk_size_checked(client):
     with pytest.raises(ValueError, match="chunk_size"):
         tdask.evaluate_many(client, scenarios(2, 200), chunk_size=0)
+    # threads per task are checked here, not on every worker
+    for bad in (0, -1, 2.0, 100_000):
+        with pytest.raises(tyreopt.InputError, match="^threads: must be an integer"):
+            tdask.evaluate_many(client, scenarios(2, 200), threads=bad)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import struct
+
 import pytest
 
 import tyreopt
@@ -110,3 +112,45 @@ def test_per_position_tyres_where_they_do_not_apply():
     for f in (tyreopt.select, tyreopt.optimize, tyreopt.fleet):
         with pytest.raises(tyreopt.InputError, match=r"^steer_tyre: tyreopt\.\w+ does not take"):
             f(steer_tyre=t[1], step_m=200)
+
+
+def test_bad_arguments_are_input_errors():
+    """Counts, seeds, thread counts, weights, names and option keys of the wrong kind are
+    one-line InputErrors, not OverflowError/TypeError tracebacks (and True is no payload)."""
+    sc = [{"step_m": 200}]
+    cases = [
+        (lambda: tyreopt.evaluate_many(sc, threads=-1), r"^threads: must be an integer from 1"),
+        (lambda: tyreopt.evaluate_many(sc, threads=100_000), r"^threads: .* to 1024"),
+        (lambda: tyreopt.evaluate_many(sc, threads=0), r"^threads: must be"),
+        (lambda: tyreopt.sweep("payload", steps=-1, step_m=200), r"^steps: must be an integer >= 0"),
+        (lambda: tyreopt.optimize(starts=-1, step_m=200), r"^starts: must be an integer >= 0"),
+        (lambda: tyreopt.optimize(seed=-1, step_m=200), r"^seed: must be an integer >= 0"),
+        (lambda: tyreopt.fleet(weights="ab", step_m=200), r"^fleet\.weights: must be a list"),
+        (lambda: tyreopt.vehicle(3), r"^vehicle: must be a string"),
+        (lambda: tyreopt.evaluate_many([{1: 2}]), r"^scenarios\[0\]: options: option names must"),
+        (lambda: tyreopt.evaluate(payload_kg=True, step_m=200), r"^payload_kg: must be a number"),
+    ]
+    for call, msg in cases:
+        with pytest.raises(tyreopt.InputError, match=msg):
+            call()
+
+
+def test_damaged_report_text_is_an_input_error():
+    """A report unpickled from text that is not a report fails with InputError however it is
+    first used (not a JSON error, a KeyError or a wrong value)."""
+    from tyreopt import _native
+
+    for text in ('{"x": 1}', '{"fuel": '):
+        r = tyreopt.Report(_native.report_from_json(text))
+        for use in (r.to_dict, r.to_json, lambda: r.to_json(False), lambda: r.fuel, r.flat,
+                    lambda: repr(r)):
+            with pytest.raises(tyreopt.InputError, match="report JSON"):
+                use()
+    # a packed chunk whose numbers are not finite (serde_json never writes those)
+    good = _native.pack_reports([tyreopt.evaluate(step_m=200)._n])
+    m = next(m for m in range(1, len(good) // 9)
+             if int.from_bytes(good[-9 * m - 4 : -9 * m], "little") == m)
+    assert good[-9 * m] == 0  # the first number is an f64
+    nan = good[: len(good) - 8 * m] + struct.pack("<d", float("nan")) + good[len(good) - 8 * m + 8 :]
+    with pytest.raises(tyreopt.InputError, match="packed reports: a non-finite number"):
+        _native.unpack_reports(nan)

@@ -61,8 +61,9 @@ def test_scenarios_sharing_a_truck_and_mission():
 
 def test_dicts_read_as_json_dumps_reads_them():
     """Option dicts are read in Rust (json.dumps only for what that does not take): the same
-    reports for numpy floats, tuples for lists, ints for floats, sub-dicts shared by shallow
-    copies, a dict object named by many scenarios; and json.dumps's errors where it raised."""
+    reports for numpy floats and ints, tuples for lists, ints for floats, sub-dicts shared by
+    shallow copies, a dict object named by many scenarios; and json.dumps's errors where it
+    raised."""
     import json
 
     import numpy as np
@@ -91,67 +92,76 @@ def test_dicts_read_as_json_dumps_reads_them():
         sc = [{"tyre": t, "step_m": 200.0, "mission": mission} for t in tyres]
         assert [r.to_json() for r in tyreopt.evaluate_many(sc, threads=2)] == ref
         assert [tyreopt.evaluate(**s).to_json() for s in sc] == ref
+    # NumPy scalars (DataFrame values) are their Python values, which json.dumps refuses
+    sc = [{"tyre": dict(base, pressure_kpa=p), "step_m": 200.0, "mission": mission}
+          for p in (np.int64(750), np.float32(800.0), np.int16(850))]
+    assert [r.to_json() for r in tyreopt.evaluate_many(sc)] == ref
     # what json.dumps refuses or writes as invalid JSON is still an input error of the key
-    for bad in (np.int64(800), float("nan"), {1: 2}):
+    for bad in (np.array([1.0, 2.0]), float("nan"), {1: 2}):
         with pytest.raises(tyreopt.InputError) as e:
             tyreopt.evaluate_many([{"tyre": dict(base, pressure_kpa=bad)}])
         assert str(e.value).startswith("scenarios[0]: ") and "tyre" in str(e.value)
 
 
-def test_gil_released_during_evaluate_many():
-    sc = scenarios(40, step_m=50.0)
+def _rate_during(call) -> tuple[float, float]:
+    """How fast a Python thread counts while ``call()`` runs once in this thread [counts/s],
+    and how long the call took [s]. Had the call held the GIL, the counter could not have run
+    during it at all."""
     count = 0
     stop = threading.Event()
+    started = threading.Event()
 
     def counter():
         nonlocal count
+        started.set()
         while not stop.is_set():
             count += 1
 
     t = threading.Thread(target=counter)
     t.start()
     try:
-        time.sleep(0.05)
+        started.wait()
+        time.sleep(0.02)
         before = count
         t0 = time.perf_counter()
-        # (again until the calls took 50 ms: a release build is done with one much sooner)
-        while True:
-            rs = tyreopt.evaluate_many(sc, threads=1)
-            elapsed = time.perf_counter() - t0
-            if elapsed > 0.05:
-                break
+        call()
+        elapsed = time.perf_counter() - t0
         during = count - before
     finally:
         stop.set()
         t.join()
-    assert len(rs) == 40
-    # The calls took long enough for the counter to run many times; had the GIL been held for
-    # the whole calls, the counter thread could not have run during them at all.
-    assert elapsed > 0.05
-    assert during > 10_000, (during, elapsed)
+    return during / elapsed, elapsed
+
+
+def test_gil_probe_sees_a_held_gil():
+    """The probe of the next tests: the counter runs at full speed while this thread sleeps,
+    and hardly at all while it sorts a list of floats (C code that holds the GIL)."""
+    import random
+
+    free, _ = _rate_during(lambda: time.sleep(0.1))
+    data = [random.random() for _ in range(300_000)]
+    held, elapsed = _rate_during(data.sort)
+    assert elapsed > 0.01
+    assert held < 0.1 * free, (held, free)
+
+
+def test_gil_released_during_evaluate_many():
+    sc = scenarios(400, step_m=50.0)
+    t0 = time.perf_counter()
+    tyreopt.evaluate_many(sc[:1], threads=1)
+    one = time.perf_counter() - t0
+    n = max(2, min(len(sc), int(0.1 / one) + 1))  # one call of about 0.1 s
+    free, _ = _rate_during(lambda: time.sleep(0.1))
+    rs = []
+    rate, elapsed = _rate_during(lambda: rs.extend(tyreopt.evaluate_many(sc[:n], threads=1)))
+    assert len(rs) == n
+    assert rate > 0.3 * free, (rate, free, elapsed, n)
 
 
 def test_gil_released_during_evaluate():
-    count = 0
-    stop = threading.Event()
-
-    def counter():
-        nonlocal count
-        while not stop.is_set():
-            count += 1
-
-    t = threading.Thread(target=counter)
-    t.start()
-    try:
-        time.sleep(0.05)
-        before = count
-        for _ in range(5):
-            tyreopt.evaluate(step_m=20)
-        during = count - before
-    finally:
-        stop.set()
-        t.join()
-    assert during > 1000
+    free, _ = _rate_during(lambda: time.sleep(0.1))
+    rate, elapsed = _rate_during(lambda: tyreopt.evaluate(step_m=5))
+    assert rate > 0.3 * free, (rate, free, elapsed)
 
 
 def test_pickle_round_trip():
@@ -170,6 +180,25 @@ def test_pickle_round_trip():
     # a list of reports (what a Dask task returns)
     rs = tyreopt.evaluate_many(sc)
     assert pickle.loads(pickle.dumps(rs)) == rs
+
+
+def test_sections_and_models_pickle_and_copy():
+    """A report's sections pickle, copy and convert like the read-only mappings they are; a
+    compiled model keeps the options it was compiled with, whatever the caller edits later."""
+    import copy
+
+    r = tyreopt.evaluate(step_m=200)
+    for back in (pickle.loads(pickle.dumps(r.fuel)), copy.copy(r.fuel), copy.deepcopy(r.fuel)):
+        assert back == r.fuel and back.l_per_100km == r.fuel.l_per_100km
+    assert dict(r.fuel) == r.to_dict()["fuel"] and len(r.fuel) == len(r.to_dict()["fuel"])
+    assert "l_per_100km" in r.fuel and r.wear["front_sources"].lateral > 0
+    truck = tyreopt.default_truck()
+    m = tyreopt.compile(truck=truck, step_m=200)
+    ref = m.evaluate(tyreopt.default_tyres()[0]).to_json()
+    truck["curb_mass_kg"] += 3000  # the caller's dict, edited after compiling
+    m.options["truck"]["curb_mass_kg"] += 3000  # a copy, not the model's
+    back = pickle.loads(pickle.dumps(m))
+    assert back.evaluate(tyreopt.default_tyres()[0]).to_json() == ref
 
 
 def test_received_reports_behave_as_computed():

@@ -8,18 +8,21 @@ flag's units in its name (``payload_kg=``, ``step_m=``, ``constant_speed_kmh=``)
   (``default_truck()`` etc. return such dicts to start from); ``tyre=`` may name a ``[[tyre]]``
   list or be a list of dicts; ``mission=`` may be a list (``compare``, ``fleet``).
 * ``vehicle=``: an embedded vehicle by name instead of ``truck=`` (:func:`vehicles` lists them:
-  ``"rigid-18t"``, ``"rigid-12t"``, ``"tractor-semitrailer-40t"``); without ``mission=`` or ``payload_kg=`` it
-  runs fully loaded, as ``--vehicle`` does.
-* ``steer_tyre=``, ``drive_tyre=`` (alias ``rear_tyre=``), ``trailer_tyre=``: a tyre per axle
-  position for :func:`evaluate`, :func:`evaluate_many` and :func:`trace` (default: the first
-  tyre of ``tyre=``; the semitrailer's: the drive tyre), as ``--steer-tyre``, ``--drive-tyre``
-  and ``--trailer-tyre``.
+  ``"rigid-18t"``, ``"rigid-12t"``, ``"tractor-semitrailer-40t"``,
+  ``"tractor-6x2-tag-semitrailer"``, ``"rigid-drawbar-36t"``); without ``mission=`` or
+  ``payload_kg=`` it runs fully loaded, as ``--vehicle`` does.
+* ``steer_tyre=``, ``drive_tyre=`` (alias ``rear_tyre=``), ``trailer_tyre=`` (a semitrailer
+  only): a tyre per axle position for :func:`evaluate`, :func:`evaluate_many`, :func:`trace`,
+  :func:`compare` (each compared tyre at the other positions) and :func:`sweep`, as
+  ``--steer-tyre``, ``--drive-tyre`` and ``--trailer-tyre`` (default: the first tyre of
+  ``tyre=``; the semitrailer's: the drive tyre); ``select``, ``optimize`` and ``fleet`` refuse
+  them.
 * ``road=`` (``.vdri``/``.csv``), ``payload_kg=`` [kg], ``load=`` (``"liquid"``/``"solid"``),
   ``constant_speed_kmh=`` [km/h], ``road_height_scale=`` [-], ``roughness=`` (``"good"``,
   ``"normal"``, ``"bad"``, ``"very-bad"`` or Φ0 [m³]), ``rrc_model=`` (``"anchored"``, the
   default: the label RRC carried to the operating point by the FEA surrogate; ``"surrogate"``;
   ``"declared"``), ``rrc_policy=`` (``"error"``/``"clamp"``), ``rrc_samples=`` (CSV path),
-  ``shift=`` (``"thesis"``/``"fuel-optimal"``), ``step_m=`` [m].
+  ``shift=`` (``"thesis"``/``"fuel-optimal"``/``"vecto-amt"``), ``step_m=`` [m].
 
 Money is in the mission's currency, and every result that holds money names it: a report's
 ``cost.currency`` (costs per 100 km, ``cost.per_year`` per truck and year when the mission gives
@@ -32,6 +35,7 @@ The GIL is released during every computation. Bad input raises :class:`InputErro
 
 from __future__ import annotations
 
+import copy as _copy
 import json as _json
 from typing import Any, Iterable, Mapping
 
@@ -75,6 +79,8 @@ class Section:
         object.__setattr__(self, "_d", d)
 
     def __getattr__(self, key: str) -> Any:
+        if key.startswith("__"):  # copy/pickle probing before _d is set
+            raise AttributeError(key)
         try:
             v = self._d[key]
         except KeyError:
@@ -82,7 +88,30 @@ class Section:
         return Section(v) if isinstance(v, dict) else v
 
     def __getitem__(self, key: str) -> Any:
-        return self.__getattr__(key)
+        try:
+            v = self._d[key]
+        except KeyError:
+            raise KeyError(key) from None
+        return Section(v) if isinstance(v, dict) else v
+
+    def __len__(self) -> int:
+        return len(self._d)
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._d
+
+    def keys(self):
+        """The section's keys, in the report's order (so ``dict(section)`` works)."""
+        return self._d.keys()
+
+    def __reduce__(self):
+        return (Section, (self.to_dict(),))
+
+    def __copy__(self) -> "Section":
+        return Section(self._d)
+
+    def __deepcopy__(self, memo: dict) -> "Section":
+        return Section(self.to_dict())
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("report sections are read-only")
@@ -259,8 +288,8 @@ class Model:
 
     @property
     def options(self) -> dict[str, Any]:
-        """The options it was compiled with."""
-        return dict(self._options)
+        """The options it was compiled with (a copy)."""
+        return _copy.deepcopy(self._options)
 
     def __reduce__(self):
         return (_compile_from, (self._options,))
@@ -276,7 +305,9 @@ def _compile_from(options: dict[str, Any]) -> Model:
 def compile(**options: Any) -> Model:
     """Compile ``truck=`` on the first ``mission=`` (with the mission and RRC options) once;
     then ``Model.evaluate(tyre)`` for each tyre."""
-    return Model(_native.compile(**options), dict(options))
+    # A deep copy: the model pickles as these options, which must not follow later edits of
+    # the caller's truck or mission dicts (nor be a way to edit them).
+    return Model(_native.compile(**options), _copy.deepcopy(options))
 
 
 def compare(**options: Any):

@@ -37,7 +37,7 @@ class Options(TypedDict, total=False):
     rrc_model: Literal["anchored", "surrogate", "declared"]
     rrc_policy: Literal["error", "clamp"]
     rrc_samples: str | PathLike[str]
-    shift: Literal["thesis", "fuel-optimal"]
+    shift: Literal["thesis", "fuel-optimal", "vecto-amt"]
     step_m: float
 
 class Section:

@@ -63,7 +63,7 @@ def _run_chunk_blob(blob: bytes, threads: int | None) -> list[Report]:
     idx, scenarios = pickle.loads(blob)
     try:
         reports = _evaluate_many(scenarios, threads=threads)
-    except _native.InputError as e:
+    except (_native.InputError, _native.ModelError) as e:
         raise _reindexed(e, idx) from None
     return _as_text(reports)
 
@@ -75,7 +75,7 @@ def _reindexed(e: Exception, idx: list[int]) -> Exception:
     head, sep, rest = msg.partition("]")
     if sep and head.startswith("scenarios["):
         try:
-            return _native.InputError(f"scenarios[{idx[int(head[10:])]}]{rest}")
+            return type(e)(f"scenarios[{idx[int(head[10:])]}]{rest}")
         except (ValueError, IndexError):
             pass
     return e
@@ -122,17 +122,17 @@ def _grouped(scenarios: Sequence[dict[str, Any]]) -> list[int]:
 # keep the load balanced (and a lost worker's rerun short), and at least 64 scenarios per
 # chunk keep a small study from being cut finer than it is worth.
 _CHUNK_MAX = 1000
+# rayon threads per task at most (as tyreopt.evaluate_many).
+_MAX_THREADS = 1024
 _CHUNK_MIN = 64
 _CHUNKS_PER_THREAD = 4
 
 
 def auto_chunk_size(client: Any, n: int) -> int:
     """The chunk size ``chunk_size=None`` uses for ``n`` scenarios on ``client``'s cluster:
-    about 4 chunks per worker thread, within 64..1000 scenarios (1000 when the cluster has no
-    workers yet)."""
-    threads = sum(client.nthreads().values())
-    if threads < 1:
-        return _CHUNK_MAX
+    about 4 chunks per worker thread, within 64..1000 scenarios. A cluster with no workers yet
+    (one that scales up when work arrives) is taken as 16 threads."""
+    threads = sum(client.nthreads().values()) or 16
     per = -(-n // (_CHUNKS_PER_THREAD * threads))  # ceil
     return max(_CHUNK_MIN, min(_CHUNK_MAX, per))
 
@@ -140,9 +140,13 @@ def auto_chunk_size(client: Any, n: int) -> int:
 def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int | None,
             threads: int | None, group: bool) -> tuple[list[Any], list[int]]:
     """The chunk tasks and the order of the scenarios in them (input indices)."""
-    import hashlib
     import pickle
+    import uuid
 
+    if threads is not None and (type(threads) is not int or not 1 <= threads <= _MAX_THREADS):
+        raise _native.InputError(
+            f"threads: must be an integer from 1 to {_MAX_THREADS} or None (all cores), "
+            f"got {threads!r}")
     if chunk_size is None:
         chunk_size = auto_chunk_size(client, len(scenarios))
     elif not isinstance(chunk_size, int) or chunk_size < 1:
@@ -159,23 +163,20 @@ def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int | 
     # `client.submit` walks every nested argument in Python looking for futures (~0.4 ms per
     # scenario dict, serially, on the client), and dask's `tokenize` as much again; on bytes
     # both are free. Pickle writes an object the chunk's scenarios share (a truck, a mission,
-    # a tyre) once, and the worker gets it back shared, so it reads it once. The keys' token
-    # is a content hash of the blobs, so the same study gets the same keys.
+    # a tyre) once, and the worker gets it back shared, so it reads it once.
     dumps = pickle.dumps
     blobs = []
     for j in range(0, len(order), chunk_size):
         idx = order[j : j + chunk_size]
         blobs.append(dumps((idx, [scenarios[i] for i in idx]), protocol=5))
-    h = hashlib.blake2b(repr(threads).encode(), digest_size=16)
-    for b in blobs:
-        h.update(b)
-    token = h.hexdigest()
+    # The keys' token is random: files the scenarios name may change between two runs of
+    # the same scenarios, and Dask would hand back a result it still holds under the same key.
+    token = uuid.uuid4().hex
     keys = [f"tyreopt-evaluate-{token}-{i}" for i in range(len(blobs))]
     if not blobs:
         return [], order
     # One message to the scheduler for all tasks (submit sends one per task). pure=False: the
-    # keys are given (a content hash), so dask need not tokenize the blobs as well (~3 ms
-    # per MB on the client).
+    # keys are given, so dask need not tokenize the blobs (~3 ms per MB on the client).
     return client.map(_run_chunk_blob, blobs, key=keys, pure=False, threads=threads), order
 
 
@@ -253,9 +254,9 @@ def fleet(client: Any, catalogue: Any = None, weights: list[float] | None = None
     rest = {k: v for k, v in options.items() if k not in _MISSION_KEYS}
     rest["truck"] = spec["truck"]
     rest.pop("catalogue", None)
-    from dask.base import tokenize
+    import uuid
 
-    token = tokenize(tyres, missions, rest)
+    token = uuid.uuid4().hex  # random, as for evaluate_many (named files may change)
     futures = [
         client.submit(_rank_mission, tyres, m, rest, key=f"tyreopt-fleet-{token}-{i}")
         for i, m in enumerate(missions)
