@@ -90,36 +90,27 @@ impl Capture<'_> {
     }
 }
 
+/// `Formatter` methods that capture their number as `Num::$var` (widened to its 64 bits).
+macro_rules! capture {
+    ($($name:ident: $t:ty => $var:ident as $wide:ty),* $(,)?) => {
+        $(fn $name<W: ?Sized + Write>(&mut self, w: &mut W, v: $t) -> io::Result<()> {
+            self.mark(w, Num::$var(<$wide>::from(v)))
+        })*
+    };
+}
+
 impl Formatter for Capture<'_> {
-    fn write_i8<W: ?Sized + Write>(&mut self, w: &mut W, v: i8) -> io::Result<()> {
-        self.mark(w, Num::I64(v.into()))
-    }
-    fn write_i16<W: ?Sized + Write>(&mut self, w: &mut W, v: i16) -> io::Result<()> {
-        self.mark(w, Num::I64(v.into()))
-    }
-    fn write_i32<W: ?Sized + Write>(&mut self, w: &mut W, v: i32) -> io::Result<()> {
-        self.mark(w, Num::I64(v.into()))
-    }
-    fn write_i64<W: ?Sized + Write>(&mut self, w: &mut W, v: i64) -> io::Result<()> {
-        self.mark(w, Num::I64(v))
-    }
-    fn write_u8<W: ?Sized + Write>(&mut self, w: &mut W, v: u8) -> io::Result<()> {
-        self.mark(w, Num::U64(v.into()))
-    }
-    fn write_u16<W: ?Sized + Write>(&mut self, w: &mut W, v: u16) -> io::Result<()> {
-        self.mark(w, Num::U64(v.into()))
-    }
-    fn write_u32<W: ?Sized + Write>(&mut self, w: &mut W, v: u32) -> io::Result<()> {
-        self.mark(w, Num::U64(v.into()))
-    }
-    fn write_u64<W: ?Sized + Write>(&mut self, w: &mut W, v: u64) -> io::Result<()> {
-        self.mark(w, Num::U64(v))
-    }
-    fn write_f32<W: ?Sized + Write>(&mut self, w: &mut W, v: f32) -> io::Result<()> {
-        self.mark(w, Num::F32(v))
-    }
-    fn write_f64<W: ?Sized + Write>(&mut self, w: &mut W, v: f64) -> io::Result<()> {
-        self.mark(w, Num::F64(v))
+    capture! {
+        write_i8: i8 => I64 as i64,
+        write_i16: i16 => I64 as i64,
+        write_i32: i32 => I64 as i64,
+        write_i64: i64 => I64 as i64,
+        write_u8: u8 => U64 as u64,
+        write_u16: u16 => U64 as u64,
+        write_u32: u32 => U64 as u64,
+        write_u64: u64 => U64 as u64,
+        write_f32: f32 => F32 as f32,
+        write_f64: f64 => F64 as f64,
     }
 }
 
