@@ -1373,6 +1373,13 @@ impl NativeModel {
                 Some(s) => first_tyre(s, &mut cache, key, &c).map(Some),
                 None => Ok(None),
             };
+            if trailer.is_some() && c.truck().spec().semitrailer.is_none() {
+                return Err(Fail::from(invalid(
+                    "trailer_tyre",
+                    "the compiled vehicle has no semitrailer; a rigid takes steer_tyre and \
+                     drive_tyre",
+                )));
+            }
             let rear = one(&drive, "drive_tyre")?.unwrap_or_else(|| t.clone());
             let front = one(&steer, "steer_tyre")?.unwrap_or(t);
             let trailer = one(&trailer, "trailer_tyre")?;

@@ -107,6 +107,8 @@ def test_per_position_tyres_where_they_do_not_apply():
         tyreopt.evaluate(trailer_tyre=t[2], step_m=200)
     with pytest.raises(tyreopt.InputError, match=r"^scenarios\[1\]: trailer_tyre: this vehicle"):
         tyreopt.evaluate_many([{"step_m": 200}, {"trailer_tyre": t[2], "step_m": 200}])
+    with pytest.raises(tyreopt.InputError, match=r"^trailer_tyre: the compiled vehicle has no"):
+        tyreopt.compile(step_m=200).evaluate(t[0], trailer_tyre=t[2])
     with pytest.raises(tyreopt.InputError, match="nothing is left for the compared tyres"):
         tyreopt.compare(steer_tyre=t[1], drive_tyre=t[0], step_m=200)
     for f in (tyreopt.select, tyreopt.optimize, tyreopt.fleet):
