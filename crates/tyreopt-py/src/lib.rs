@@ -163,7 +163,8 @@ enum Received {
 
 /// One evaluation report (the library's `Report`). Either computed here, or received as its
 /// compact JSON text or in a packed chunk (unpickled, or from a Dask worker) and decoded on
-/// first use: `to_json()` of a received report is its text as computed, without decoding.
+/// first use: `to_json()` of a received report is its text as computed (once it has decoded,
+/// so that a damaged text is an error there too).
 #[pyclass(module = "tyreopt._native", name = "NativeReport", frozen)]
 struct NativeReport {
     report: OnceLock<std::result::Result<Arc<Report>, String>>,
@@ -290,6 +291,10 @@ fn pack_reports<'py>(
             let r = r.get();
             Ok(match &r.received {
                 Received::None => Err(r.get(py)?),
+                Received::Text(t) => {
+                    r.get(py)?; // a text handed on has decoded as a report
+                    Ok(Received::Text(t.clone()))
+                }
                 other => Ok(other.clone()),
             })
         })
@@ -551,6 +556,8 @@ fn group_by_key(keys: &[(u64, &str)]) -> (Vec<usize>, Vec<usize>) {
 struct Part {
     truck: tyreopt::TruckSpec,
     mission: tyreopt::MissionSpec,
+    /// All the missions the options name (the tyres' currencies are checked against each).
+    missions: Vec<tyreopt::MissionSpec>,
     key: String,
     hash: u64,
 }
@@ -585,20 +592,22 @@ impl Resolver {
             .and_then(|v| v.iter().find(|(p, _)| p.same_compile_part(o)))
             .map(|(_, part)| part.clone());
         if let Some(part) = hit {
-            let (fitment, options) = o.fitment_part(&mut self.cache, &part.truck, &part.mission)?;
+            let (fitment, options) =
+                o.fitment_part(&mut self.cache, &part.truck, &part.missions)?;
             return Ok(Resolved {
                 fitment,
                 options,
                 part,
             });
         }
-        let s = o.scenario(&mut self.cache)?;
+        let (s, missions) = o.scenario_and_missions(&mut self.cache)?;
         let key = json(&(&s.truck, &s.mission))?;
         let mut kh = opts::WordHash::default();
         kh.bytes(0, key.as_bytes());
         let part = Arc::new(Part {
             truck: s.truck,
             mission: s.mission,
+            missions,
             key,
             hash: kh.0,
         });
@@ -814,7 +823,7 @@ fn compare(
         let fitments = s
             .tyres
             .iter()
-            .map(|t| o.fitment_with(&mut cache, t.clone()))
+            .map(|t| o.fitment_with(&mut cache, t.clone(), &s.missions))
             .collect::<tyreopt::Result<Vec<FitmentSpec>>>()?;
         let loader = Loader::shared();
         let truck = loader.truck(&s.truck)?;
@@ -890,7 +899,7 @@ fn sweep(
             .ok_or_else(|| invalid("tyre", "no tyre given"))?;
         // the per-position tyre options at their positions, as the CLI's sweep
         o.check_positions(&s.truck)?;
-        let fitment = o.fitment_with(&mut cache, base_tyre)?;
+        let fitment = o.fitment_with(&mut cache, base_tyre, &s.missions)?;
         let base = Scenario {
             truck: s.truck,
             fitment,

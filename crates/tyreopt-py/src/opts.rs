@@ -271,10 +271,14 @@ fn numpy_item<'py>(v: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'py, PyAny>>>
     let numpy = t
         .module()
         .is_ok_and(|m| m.to_str().is_ok_and(|m| m == "numpy"));
-    if !numpy || !v.hasattr("item")? {
+    // a scalar, not an array (a 1-element array is not JSON-like to json.dumps either)
+    let scalar = numpy
+        && v.hasattr("item")?
+        && v.getattr("ndim")
+            .is_ok_and(|n| n.extract::<i64>().is_ok_and(|n| n == 0));
+    if !scalar {
         return Ok(None);
     }
-    // (an array of more than one value has no single item: not JSON-like, as json.dumps says)
     let Ok(it) = v.call_method0("item") else {
         return Ok(None);
     };
@@ -320,8 +324,12 @@ fn source_with<'py>(
 }
 
 fn number(key: &str, v: &Bound<'_, PyAny>) -> std::result::Result<f64, Error> {
-    // (True is an int to Python, not a mass or a speed)
-    if v.cast::<PyString>().is_ok() || v.cast::<pyo3::types::PyBool>().is_ok() {
+    // (True is an int to Python, not a mass or a speed; nor is NumPy's)
+    let numpy_bool = numpy_item(v)
+        .ok()
+        .flatten()
+        .is_some_and(|i| i.cast::<pyo3::types::PyBool>().is_ok());
+    if v.cast::<PyString>().is_ok() || v.cast::<pyo3::types::PyBool>().is_ok() || numpy_bool {
         return Err(invalid(key, "must be a number"));
     }
     v.extract::<f64>()
@@ -766,20 +774,32 @@ impl Opts {
     /// on the steer axle, `drive_tyre` on the drive axle and `trailer_tyre` on the
     /// semitrailer's (default: the drive tyre) when given; the first mission.
     pub fn scenario(&self, cache: &mut SpecCache) -> tyreopt::Result<tyreopt::Scenario> {
+        Ok(self.scenario_and_missions(cache)?.0)
+    }
+
+    /// [`Opts::scenario`], and all the missions the options name (resolved; the scenario runs
+    /// the first, the tyres' currencies were checked against each).
+    pub fn scenario_and_missions(
+        &self,
+        cache: &mut SpecCache,
+    ) -> tyreopt::Result<(tyreopt::Scenario, Vec<MissionSpec>)> {
         let s = self.resolve(cache, false)?;
         self.check_positions(&s.truck)?;
-        let fitment = self.fitment(cache, &s.tyres)?;
+        let fitment = self.fitment(cache, &s.tyres, &s.missions)?;
         let mission = s
             .missions
-            .into_iter()
-            .next()
+            .first()
+            .cloned()
             .ok_or_else(|| invalid("mission", "no mission given"))?;
-        Ok(tyreopt::Scenario {
-            truck: s.truck,
-            fitment,
-            mission,
-            options: s.options,
-        })
+        Ok((
+            tyreopt::Scenario {
+                truck: s.truck,
+                fitment,
+                mission,
+                options: s.options,
+            },
+            s.missions,
+        ))
     }
 
     /// Whether `self` and `o` select the same truck and mission, option by option (floats by
@@ -830,14 +850,15 @@ impl Opts {
         h.0
     }
 
-    /// The fitment and run options of these options on `mission` (what they compile to,
-    /// resolved before from options with the same [`Opts::same_compile_part`]): the tyres
-    /// read and checked against the mission's currency exactly as [`Opts::scenario`] does.
+    /// The fitment and run options of these options on `truck` and `missions` (what they
+    /// compile to and all the missions they name, resolved before from options with the same
+    /// [`Opts::same_compile_part`]): the tyres read and checked against every mission's
+    /// currency exactly as [`Opts::scenario`] does.
     pub fn fitment_part(
         &self,
         cache: &mut SpecCache,
         truck: &TruckSpec,
-        mission: &MissionSpec,
+        missions: &[MissionSpec],
     ) -> tyreopt::Result<(FitmentSpec, Options)> {
         let tyres = match &self.tyre {
             Some(s) => cache.tyres(s)?,
@@ -846,11 +867,11 @@ impl Opts {
         check_currencies(
             &tyres,
             &source_name(self.tyre.as_ref(), "<tyre dict>", "embedded:tyres.toml"),
-            std::slice::from_ref(mission),
+            missions,
             &self.mission,
         )?;
         self.check_positions(truck)?;
-        Ok((self.fitment(cache, &tyres)?, self.options()))
+        Ok((self.fitment(cache, &tyres, missions)?, self.options()))
     }
 
     /// The run options (RRC model, policy and samples).
@@ -870,12 +891,17 @@ impl Opts {
 
     /// The tyre per axle position: the first of `tyres` (the `tyre` option's), unless the
     /// steer, drive or trailer tyre is given.
-    fn fitment(&self, cache: &mut SpecCache, tyres: &[TyreSpec]) -> tyreopt::Result<FitmentSpec> {
+    fn fitment(
+        &self,
+        cache: &mut SpecCache,
+        tyres: &[TyreSpec],
+        missions: &[MissionSpec],
+    ) -> tyreopt::Result<FitmentSpec> {
         let tyre = tyres
             .first()
             .cloned()
             .ok_or_else(|| invalid("tyre", "no tyre given"))?;
-        self.fitment_with(cache, tyre)
+        self.fitment_with(cache, tyre, missions)
     }
 
     /// A trailer tyre needs a semitrailer (as the CLI's `--trailer-tyre`).
@@ -906,7 +932,9 @@ impl Opts {
     /// compare and sweep): there must be one (`what` names the study's tyres).
     pub fn check_free_position(&self, truck: &TruckSpec, what: &str) -> tyreopt::Result<()> {
         self.check_positions(truck)?;
-        let trailer_fixed = truck.semitrailer.is_none() || self.trailer_tyre.is_some();
+        // (the trailer's tyre defaults to the drive tyre)
+        let trailer_fixed =
+            truck.semitrailer.is_none() || self.trailer_tyre.is_some() || self.drive_tyre.is_some();
         if self.steer_tyre.is_some() && self.drive_tyre.is_some() && trailer_fixed {
             let keys = self.position_keys();
             return Err(invalid(
@@ -924,22 +952,30 @@ impl Opts {
     /// `tyre` at every position without its own tyre option (the steer, drive and, with a
     /// semitrailer checked by [`Opts::check_positions`], trailer tyre options' tyres at
     /// theirs).
+    /// Each per-position tyre's currency is checked against `missions` as the CLI checks
+    /// `--steer-tyre` and the others' (the message names the option and its source).
     pub fn fitment_with(
         &self,
         cache: &mut SpecCache,
         tyre: TyreSpec,
+        missions: &[MissionSpec],
     ) -> tyreopt::Result<FitmentSpec> {
         let mut one = |src: &Option<Source>, key: &str| -> tyreopt::Result<Option<TyreSpec>> {
-            match src {
-                Some(src) => Ok(Some(
-                    cache
-                        .tyres(src)?
-                        .first()
-                        .cloned()
-                        .ok_or_else(|| invalid(key, "no tyre given"))?,
-                )),
-                None => Ok(None),
-            }
+            let Some(src) = src else {
+                return Ok(None);
+            };
+            let t = cache
+                .tyres(src)?
+                .first()
+                .cloned()
+                .ok_or_else(|| invalid(key, "no tyre given"))?;
+            check_currencies(
+                std::slice::from_ref(&t),
+                &format!("{key} {}", source_name(Some(src), "<tyre dict>", "")),
+                missions,
+                &self.mission,
+            )?;
+            Ok(Some(t))
         };
         let rear = one(&self.drive_tyre, "drive_tyre")?.unwrap_or_else(|| tyre.clone());
         let front = one(&self.steer_tyre, "steer_tyre")?.unwrap_or(tyre);

@@ -158,6 +158,13 @@ def test_automatic_chunks_and_error_indices(client):
             tdask.evaluate_many(client, bad, chunk_size=3, group=group)
         assert str(remote.value) == str(local.value)
     assert str(local.value).startswith("scenarios[7]: ")
+    # bad scenarios in three chunks: the first in input order, whichever chunk finishes
+    # first
+    bad[40 % len(bad)] = dict(bad[0], payload_kg=-7.0)
+    bad2 = bad + scenarios(30, step_m=200) + [dict(bad[0], payload_kg=-9.0)]
+    for _ in range(3):
+        with pytest.raises(tyreopt.InputError, match=r"^scenarios\[4\]: "):
+            tdask.evaluate_many(client, bad2, chunk_size=5, group=False)
 
 
 def test_grouping_by_compile_part():

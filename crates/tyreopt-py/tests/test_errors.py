@@ -111,6 +111,10 @@ def test_per_position_tyres_where_they_do_not_apply():
         tyreopt.compile(step_m=200).evaluate(t[0], trailer_tyre=t[2])
     with pytest.raises(tyreopt.InputError, match="nothing is left for the compared tyres"):
         tyreopt.compare(steer_tyre=t[1], drive_tyre=t[0], step_m=200)
+    # on a semitrailer the trailer's tyre defaults to the drive tyre: fixed as well
+    with pytest.raises(tyreopt.InputError, match="nothing is left for the compared tyres"):
+        tyreopt.compare(vehicle="tractor-semitrailer-40t", steer_tyre=t[0], drive_tyre=t[1],
+                        step_m=200)
     for f in (tyreopt.select, tyreopt.optimize, tyreopt.fleet):
         with pytest.raises(tyreopt.InputError, match=r"^steer_tyre: tyreopt\.\w+ does not take"):
             f(steer_tyre=t[1], step_m=200)
@@ -131,6 +135,12 @@ def test_bad_arguments_are_input_errors():
         (lambda: tyreopt.vehicle(3), r"^vehicle: must be a string"),
         (lambda: tyreopt.evaluate_many([{1: 2}]), r"^scenarios\[0\]: options: option names must"),
         (lambda: tyreopt.evaluate(payload_kg=True, step_m=200), r"^payload_kg: must be a number"),
+        (lambda: tyreopt.evaluate_many(sc, threads=True), r"^threads: must be an integer"),
+        (lambda: tyreopt.evaluate_many(sc, threads=2**70), r"^threads: must be an integer"),
+        (lambda: tyreopt.evaluate_many(sc, threads=1.0), r"^threads: must be an integer"),
+        (lambda: tyreopt.sweep("payload", steps=True, step_m=200), r"^steps: must be an integer"),
+        (lambda: tyreopt.sweep("payload", steps=2**63, step_m=200), r"^steps: must be an integer"),
+        (lambda: tyreopt.optimize(points=1.5, step_m=200), r"^points: must be an integer"),
     ]
     for call, msg in cases:
         with pytest.raises(tyreopt.InputError, match=msg):
@@ -156,3 +166,38 @@ def test_damaged_report_text_is_an_input_error():
     nan = good[: len(good) - 8 * m] + struct.pack("<d", float("nan")) + good[len(good) - 8 * m + 8 :]
     with pytest.raises(tyreopt.InputError, match="packed reports: a non-finite number"):
         _native.unpack_reports(nan)
+
+
+def test_numpy_values_and_currencies_of_every_mission():
+    """NumPy scalars are numbers but a NumPy bool is not, nor a 1-element array; a tyre's
+    price currency is checked against every mission a scenario names, also when an earlier
+    scenario resolved the same truck and missions (evaluate_many), and per-position tyres'
+    as the CLI's --steer-tyre."""
+    import numpy as np
+
+    from conftest import FIXTURES
+
+    t = tyreopt.default_tyres()
+    with pytest.raises(tyreopt.InputError, match=r"^payload_kg: must be a number"):
+        tyreopt.evaluate(payload_kg=np.True_, step_m=200)
+    with pytest.raises(tyreopt.InputError, match=r"^scenarios\[0\]: tyre"):
+        tyreopt.evaluate_many([{"tyre": dict(t[0], pressure_kpa=np.array([800.0]))}])
+    ms = [str(FIXTURES / "mission_eur_rates.toml"), str(FIXTURES / "mission_eur.toml")]
+    sc = [{"tyre": dict(t[0], currency="EUR"), "mission": ms, "step_m": 200},
+          {"tyre": t[1], "mission": ms, "step_m": 200}]
+    with pytest.raises(tyreopt.InputError) as one:
+        tyreopt.evaluate(**sc[1])
+    assert "mission_eur.toml" in str(one.value)
+    for k in (1, 2):
+        with pytest.raises(tyreopt.InputError) as many:
+            tyreopt.evaluate_many(sc, threads=k)
+        assert str(many.value) == f"scenarios[1]: {one.value}"
+    with pytest.raises(tyreopt.InputError, match=r"^steer_tyre <tyre dict>: tyre .*currency"):
+        tyreopt.compare(steer_tyre=dict(t[1], currency="USD"), step_m=200)
+
+
+def test_packing_a_damaged_text_is_an_input_error():
+    from tyreopt import _native
+
+    with pytest.raises(tyreopt.InputError, match="report JSON"):
+        _native.pack_reports([_native.report_from_json('{"x": 1}')])

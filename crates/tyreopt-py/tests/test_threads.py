@@ -259,7 +259,7 @@ def test_received_report_errors():
                      (blob[:tag] + b"\x09" + blob[tag + 1 :], "unknown number tag")):
         with pytest.raises(tyreopt.InputError, match=f"packed reports: {why}"):
             _native.unpack_reports(bad)
-    with pytest.raises(tyreopt.InputError, match="U\\+0001"):
+    with pytest.raises(tyreopt.InputError, match="report JSON: control character"):
         _native.pack_reports([_native.report_from_json('{"fuel": "\x01"}')])
     bad = tyreopt.Report(_native.report_from_json('{"fuel": 1}'))
     with pytest.raises(tyreopt.InputError, match="report JSON"):

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import copy as _copy
 import json as _json
+import numbers as _numbers
 from typing import Any, Iterable, Mapping
 
 from . import _native
@@ -131,6 +132,28 @@ class Section:
 
     def __repr__(self) -> str:
         return f"Section({self._d!r})"
+
+
+# The most rayon threads a call may ask for (as the native side's MAX_THREADS).
+_MAX_THREADS = 1024
+
+
+def _threads_arg(threads: Any) -> int | None:
+    """``threads`` checked: None (all cores) or an integer from 1 to 1024 (not a bool)."""
+    if threads is None:
+        return None
+    if (isinstance(threads, bool) or not isinstance(threads, _numbers.Integral)
+            or not 1 <= threads <= _MAX_THREADS):
+        raise InputError(f"threads: must be an integer from 1 to {_MAX_THREADS} or None "
+                         f"(all cores), got {threads!r}")
+    return int(threads)
+
+
+def _count_arg(key: str, v: Any) -> int:
+    """A count or seed checked: an integer >= 0 (not a bool) that fits 63 bits."""
+    if isinstance(v, bool) or not isinstance(v, _numbers.Integral) or not 0 <= v < 2**63:
+        raise InputError(f"{key}: must be an integer >= 0, got {v!r}")
+    return int(v)
 
 
 def _report_from_json(text: str) -> "Report":
@@ -255,7 +278,7 @@ def evaluate_many(scenarios: list[dict[str, Any]], threads: int | None = None) -
     (None: all cores). Each distinct (truck, mission) is compiled once. Reports are in input
     order and identical at any thread count. The first bad scenario raises :class:`InputError`
     prefixed ``scenarios[i]:``."""
-    return [Report(n) for n in _native.evaluate_many(list(scenarios), threads)]
+    return [Report(n) for n in _native.evaluate_many(list(scenarios), _threads_arg(threads))]
 
 
 class Model:
@@ -279,7 +302,7 @@ class Model:
 
     def evaluate_many(self, tyres: list[Any], threads: int | None = None) -> list[Report]:
         """Evaluate each tyre (the same on every axle) in parallel; reports in input order."""
-        return [Report(n) for n in self._n.evaluate_many(list(tyres), threads)]
+        return [Report(n) for n in self._n.evaluate_many(list(tyres), _threads_arg(threads))]
 
     @property
     def cells(self) -> int:
@@ -331,7 +354,7 @@ def sweep(param: str, start: float | None = None, stop: float | None = None, ste
     parameters default to the thesis's range). A DataFrame: ``value`` (in the parameter's
     units), then the report's dotted keys."""
     rows = []
-    for value, n in _native.sweep(param, start, stop, steps, **options):
+    for value, n in _native.sweep(param, start, stop, _count_arg("steps", steps), **options):
         rows.append({"value": value, **Report(n)._dict()})
     return _frame(rows)
 
@@ -360,7 +383,9 @@ def optimize(starts: int = 16, seed: int = 2013, max_evals: int = 150, pareto: b
     ``--pareto`` rows (``fuel_max_l_per_100km``, ``fuel_l_per_100km``, ``wet_start_pct``,
     ``ride_m_s2``, ``total_per_100km``, the design, ``evaluations``), each with its
     ``currency``."""
-    return _json.loads(_native.optimize(starts, seed, max_evals, pareto, points, **options))
+    counts = [_count_arg(k, v) for k, v in
+              (("starts", starts), ("seed", seed), ("max_evals", max_evals), ("points", points))]
+    return _json.loads(_native.optimize(*counts[:3], pareto, counts[3], **options))
 
 
 def fleet(catalogue: Any = None, weights: list[float] | None = None, **options: Any) -> dict[str, Any]:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
-from . import Report, _native
+from . import Report, _native, _threads_arg
 from . import evaluate_many as _evaluate_many
 
 __all__ = ["chunks", "auto_chunk_size", "submit_many", "evaluate_many", "fleet"]
@@ -81,6 +81,15 @@ def _reindexed(e: Exception, idx: list[int]) -> Exception:
     return e
 
 
+def _scenario_index(e: BaseException) -> int:
+    """N of an error "scenarios[N]: ..." (errors without one last)."""
+    head, sep, _ = str(e).partition("]")
+    try:
+        return int(head[10:]) if sep and head.startswith("scenarios[") else 1 << 62
+    except ValueError:
+        return 1 << 62
+
+
 # Options that do not change what is compiled (the truck on the mission).
 _FITMENT_KEYS = ("tyre", "steer_tyre", "drive_tyre", "rear_tyre", "trailer_tyre", "rrc_model",
                  "rrc_policy", "rrc_samples")
@@ -122,8 +131,6 @@ def _grouped(scenarios: Sequence[dict[str, Any]]) -> list[int]:
 # keep the load balanced (and a lost worker's rerun short), and at least 64 scenarios per
 # chunk keep a small study from being cut finer than it is worth.
 _CHUNK_MAX = 1000
-# rayon threads per task at most (as tyreopt.evaluate_many).
-_MAX_THREADS = 1024
 _CHUNK_MIN = 64
 _CHUNKS_PER_THREAD = 4
 
@@ -143,10 +150,7 @@ def _submit(client: Any, scenarios: Sequence[dict[str, Any]], chunk_size: int | 
     import pickle
     import uuid
 
-    if threads is not None and (type(threads) is not int or not 1 <= threads <= _MAX_THREADS):
-        raise _native.InputError(
-            f"threads: must be an integer from 1 to {_MAX_THREADS} or None (all cores), "
-            f"got {threads!r}")
+    threads = _threads_arg(threads)
     if chunk_size is None:
         chunk_size = auto_chunk_size(client, len(scenarios))
     elif not isinstance(chunk_size, int) or chunk_size < 1:
@@ -201,7 +205,9 @@ def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]],
 
     Each chunk's reports arrive as one bytes object and are decoded lazily, on first use
     (attribute access, ``to_dict``, equality); ``to_json(pretty=False)`` is their text as
-    computed on the worker."""
+    computed on the worker. With bad scenarios, the study runs to its end and raises the
+    error of the first bad one in input order (as in-process, unless an input error comes
+    after a model error: in-process every scenario is read before any is evaluated)."""
     futures, order = _submit(client, list(scenarios), chunk_size, threads, group)
     if progress:
         from distributed import progress as _progress
@@ -213,8 +219,17 @@ def evaluate_many(client: Any, scenarios: Sequence[dict[str, Any]],
 
     index = {f.key: i for i, f in enumerate(futures)}
     parts: list[list[Report]] = [[]] * len(futures)
-    for f, part in as_completed(futures, loop=client.loop, with_results=True):
-        parts[index[f.key]] = part
+    failed = []
+    for f, part in as_completed(futures, loop=client.loop, with_results=True,
+                                raise_errors=False):
+        if f.status == "error":
+            failed.append(f)
+        else:
+            parts[index[f.key]] = part
+    if failed:
+        # Each failed chunk stopped at its first bad scenario; the study's error is the one
+        # of the first in input order, whichever chunk finished first.
+        raise min((f.exception() for f in failed), key=_scenario_index)
     out: list[Report] = [None] * len(order)  # type: ignore[list-item]
     it = iter(order)
     for part in parts:
