@@ -779,8 +779,8 @@ fn _last_evaluate_many_phases() -> HashMap<&'static str, f64> {
     ])
 }
 
-/// `what` (select, optimize, fleet) ranks or designs one tyre for every position: a
-/// per-position tyre option would be ignored, so it is refused (the CLI's commands take them).
+/// `what` (optimize, fleet) designs or ranks one tyre for every position: a per-position tyre
+/// option would be ignored, so it is refused (the CLI's commands take them).
 fn no_positions(o: &Opts, what: &str) -> Res<()> {
     match o.position_keys().first() {
         Some(k) => Err(Fail::from(invalid(
@@ -1009,7 +1009,6 @@ fn select(
     let cat = catalogue_arg(catalogue)?;
     let o = parse_kw(kwargs, &[])?;
     run_detached(py, None, move || {
-        no_positions(&o, "select")?;
         if cat.is_some() && o.tyre.is_some() {
             return Err(Fail::from(invalid(
                 "catalogue",
@@ -1037,8 +1036,33 @@ fn select(
         if check_currencies {
             opts::check_currencies(&tyres, &src, std::slice::from_ref(m), &o.mission)?;
         }
+        // The per-position tyres stay at their positions and the catalogue's are ranked at
+        // the others, as the CLI's `select --steer-tyre ...` (its rows name the tyres).
+        o.check_positions(&s.truck)?;
+        let given = o.position_tyres(&mut cache, std::slice::from_ref(m))?;
+        let mut tyres = tyres;
+        let mut pinned = select_study::NO_PINS;
+        for (k, t) in given.into_iter().enumerate() {
+            if let Some(t) = t {
+                tyres.push(t);
+                pinned[k] = Some(tyres.len() - 1);
+            }
+        }
+        // a semitrailer's tyre follows the drive tyre given
+        if s.truck.semitrailer.is_some() && pinned[2].is_none() {
+            pinned[2] = pinned[1];
+        }
+        if pairs && (pinned[0].is_some() || pinned[1].is_some()) {
+            return Err(Fail::from(invalid(
+                "pairs",
+                "ranks steer × drive pairs: it takes trailer_tyre but not steer_tyre or \
+                 drive_tyre",
+            )));
+        }
+        o.check_free_position(&s.truck, "the ranked tyres")?;
         let c = tyreopt::compile(&loader.truck(&s.truck)?, &loader.mission(m)?)?;
-        let ranked = select_study::rank(&c, &loader.rrc_setup(&s.options)?, &tyres, pairs)?;
+        let rrc = loader.rrc_setup(&s.options)?;
+        let ranked = select_study::rank_pinned(&c, &rrc, &tyres, pairs, &pinned)?;
         select_json(&ranked, &tyres)
     })
 }

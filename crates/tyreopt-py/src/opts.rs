@@ -949,17 +949,14 @@ impl Opts {
         Ok(())
     }
 
-    /// `tyre` at every position without its own tyre option (the steer, drive and, with a
-    /// semitrailer checked by [`Opts::check_positions`], trailer tyre options' tyres at
-    /// theirs).
-    /// Each per-position tyre's currency is checked against `missions` as the CLI checks
-    /// `--steer-tyre` and the others' (the message names the option and its source).
-    pub fn fitment_with(
+    /// The steer, drive and trailer tyre options' tyres (None where not given), each checked
+    /// against `missions`' currencies as the CLI checks `--steer-tyre` and the others' (the
+    /// message names the option and its source).
+    pub fn position_tyres(
         &self,
         cache: &mut SpecCache,
-        tyre: TyreSpec,
         missions: &[MissionSpec],
-    ) -> tyreopt::Result<FitmentSpec> {
+    ) -> tyreopt::Result<[Option<TyreSpec>; 3]> {
         let mut one = |src: &Option<Source>, key: &str| -> tyreopt::Result<Option<TyreSpec>> {
             let Some(src) = src else {
                 return Ok(None);
@@ -977,9 +974,25 @@ impl Opts {
             )?;
             Ok(Some(t))
         };
-        let rear = one(&self.drive_tyre, "drive_tyre")?.unwrap_or_else(|| tyre.clone());
-        let front = one(&self.steer_tyre, "steer_tyre")?.unwrap_or(tyre);
+        // (read in the order the fitment was always read: drive, steer, trailer)
+        let drive = one(&self.drive_tyre, "drive_tyre")?;
+        let steer = one(&self.steer_tyre, "steer_tyre")?;
         let trailer = one(&self.trailer_tyre, "trailer_tyre")?;
+        Ok([steer, drive, trailer])
+    }
+
+    /// `tyre` at every position without its own tyre option (the steer, drive and, with a
+    /// semitrailer checked by [`Opts::check_positions`], trailer tyre options' tyres at
+    /// theirs; see [`Opts::position_tyres`]).
+    pub fn fitment_with(
+        &self,
+        cache: &mut SpecCache,
+        tyre: TyreSpec,
+        missions: &[MissionSpec],
+    ) -> tyreopt::Result<FitmentSpec> {
+        let [steer, drive, trailer] = self.position_tyres(cache, missions)?;
+        let rear = drive.unwrap_or_else(|| tyre.clone());
+        let front = steer.unwrap_or(tyre);
         Ok(FitmentSpec {
             front,
             rear,

@@ -115,7 +115,7 @@ def test_per_position_tyres_where_they_do_not_apply():
     with pytest.raises(tyreopt.InputError, match="nothing is left for the compared tyres"):
         tyreopt.compare(vehicle="tractor-semitrailer-40t", steer_tyre=t[0], drive_tyre=t[1],
                         step_m=200)
-    for f in (tyreopt.select, tyreopt.optimize, tyreopt.fleet):
+    for f in (tyreopt.optimize, tyreopt.fleet):
         with pytest.raises(tyreopt.InputError, match=r"^steer_tyre: tyreopt\.\w+ does not take"):
             f(steer_tyre=t[1], step_m=200)
 

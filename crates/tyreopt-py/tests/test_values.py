@@ -145,6 +145,31 @@ def test_select_equals_cli(small_catalogue):
     assert "outside the allowed range" in df["note"].iloc[-1]
 
 
+def test_select_with_per_position_tyres_equals_cli(small_catalogue, tmp_path):
+    """A steer tyre given stays at the steer axle and the catalogue is ranked at the drive
+    axle, as `tyreopt select --steer-tyre`; on a tractor-semitrailer a drive tyre given also
+    takes the trailer, the catalogue is ranked at the steer axle."""
+    t = tyreopt.default_tyres()[1]
+    steer = tmp_path / "steer.toml"
+    text = (DATA / "tyres.toml").read_text()
+    steer.write_text(text)  # its first tyre is taken
+    first = tyreopt.default_tyres()[0]
+    df = tyreopt.select(catalogue=str(small_catalogue), steer_tyre=str(steer), step_m=200)
+    cli = cli_json("select", "--format", "json", "--catalogue", str(small_catalogue),
+                   "--steer-tyre", str(steer), "--step-m", "200")
+    check_select_rows(df, cli)
+    assert set(df["front"]) == {first["name"]} and len(set(df["rear"])) > 1
+    kw = dict(catalogue=str(small_catalogue), vehicle="tractor-semitrailer-40t", step_m=200)
+    df = tyreopt.select(drive_tyre=str(steer), **kw)
+    cli = cli_json("select", "--format", "json", "--catalogue", str(small_catalogue),
+                   "--vehicle", "tractor-semitrailer-40t", "--drive-tyre", str(steer),
+                   "--step-m", "200")
+    check_select_rows(df, cli)
+    assert set(df["rear"]) == {first["name"]}
+    with pytest.raises(tyreopt.InputError, match=r"^pairs: ranks steer × drive pairs"):
+        tyreopt.select(steer_tyre=t, pairs=True, step_m=200)
+
+
 def test_compare_lists_tyres_it_cannot_evaluate(tmp_path, small_catalogue):
     # the thesis's tyres and a 17.5" tyre (outside the surrogate's region) in one TOML list
     p = tmp_path / "tyres.toml"

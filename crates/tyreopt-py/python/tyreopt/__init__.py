@@ -13,10 +13,10 @@ flag's units in its name (``payload_kg=``, ``step_m=``, ``constant_speed_kmh=``)
   ``payload_kg=`` it runs fully loaded, as ``--vehicle`` does.
 * ``steer_tyre=``, ``drive_tyre=`` (alias ``rear_tyre=``), ``trailer_tyre=`` (a semitrailer
   only): a tyre per axle position for :func:`evaluate`, :func:`evaluate_many`, :func:`trace`,
-  :func:`compare` (each compared tyre at the other positions) and :func:`sweep`, as
-  ``--steer-tyre``, ``--drive-tyre`` and ``--trailer-tyre`` (default: the first tyre of
-  ``tyre=``; the semitrailer's: the drive tyre); ``select``, ``optimize`` and ``fleet`` refuse
-  them.
+  :func:`compare` (each compared tyre at the other positions), :func:`select` (the catalogue
+  ranked at the other positions) and :func:`sweep`, as ``--steer-tyre``, ``--drive-tyre`` and
+  ``--trailer-tyre`` (default: the first tyre of ``tyre=``; the semitrailer's: the drive
+  tyre); ``optimize`` and ``fleet`` refuse them.
 * ``road=`` (``.vdri``/``.csv``), ``payload_kg=`` [kg], ``load=`` (``"liquid"``/``"solid"``),
   ``constant_speed_kmh=`` [km/h], ``road_height_scale=`` [-], ``roughness=`` (``"good"``,
   ``"normal"``, ``"bad"``, ``"very-bad"`` or Φ0 [m³]), ``rrc_model=`` (``"anchored"``, the
@@ -362,7 +362,10 @@ def sweep(param: str, start: float | None = None, stop: float | None = None, ste
 def select(catalogue: Any = None, pairs: bool = False, **options: Any):
     """``tyreopt select``: rank a catalogue (CSV path, list of tyre dicts; default: the
     embedded one) — or the ``tyre=`` list — for the mission: evaluable and feasible first, then
-    ascending total cost. A DataFrame: ``rank``, ``front_index``, ``rear_index``, ``name``,
+    ascending total cost. With ``steer_tyre=``/``drive_tyre=``/``trailer_tyre=``, those stay
+    at their positions and the catalogue is ranked at the others (``pairs=`` ranks steer x
+    drive pairs and takes only ``trailer_tyre=``). A DataFrame: ``rank``, ``front_index``,
+    ``rear_index``, ``name``,
     ``front``, ``rear``, ``evaluable``, ``feasible``, ``note`` (why not evaluable), then the
     report's dotted keys (empty for tyres that could not be evaluated)."""
     rows = []
