@@ -171,6 +171,13 @@ struct NativeReport {
     received: Received,
 }
 
+/// A report from its compact JSON text.
+fn decode(text: &str) -> std::result::Result<Arc<Report>, String> {
+    serde_json::from_str::<Report>(text)
+        .map(Arc::new)
+        .map_err(|e| format!("report JSON: {e}"))
+}
+
 impl NativeReport {
     /// The report, decoded from its text on first use (without the GIL).
     fn get(&self, py: Python<'_>) -> PyResult<Arc<Report>> {
@@ -183,9 +190,7 @@ impl NativeReport {
                         Received::Text(t) => std::borrow::Cow::Borrowed(&**t),
                         Received::Packed(p, i) => std::borrow::Cow::Owned(p.text(*i)?),
                     };
-                    serde_json::from_str::<Report>(&text)
-                        .map(Arc::new)
-                        .map_err(|e| format!("report JSON: {e}"))
+                    decode(&text)
                 })
             }),
         };
@@ -202,12 +207,13 @@ impl NativeReport {
                 return Ok((&**t).into());
             }
             Received::Packed(p, i) => {
-                self.get(py)?;
-                let (p, i) = (p.clone(), *i);
-                return py
-                    .detach(move || p.text(i))
-                    .map(Into::into)
-                    .map_err(InputError::new_err);
+                // the text made once: decoded from it when not yet decoded, then handed on
+                let text = py.detach(|| -> std::result::Result<String, String> {
+                    let text = p.text(*i)?;
+                    self.report.get_or_init(|| decode(&text)).clone()?;
+                    Ok(text)
+                });
+                return text.map(Into::into).map_err(InputError::new_err);
             }
         }
         let r = self.get(py)?;
@@ -313,20 +319,15 @@ fn pack_reports<'py>(
         for it in &items {
             match it {
                 Err(r) => w.push_value(&**r)?,
-                Ok(Received::Text(t)) => w.push_text(t)?,
+                Ok(Received::Text(t)) => w.push_text(t),
                 Ok(Received::Packed(p, i)) => w.push_packed(p, *i),
                 Ok(Received::None) => {}
             }
         }
         w.finish()
     });
-    let buf = buf.map_err(|e| {
-        if e.starts_with("report JSON") {
-            InputError::new_err(e)
-        } else {
-            ModelError::new_err(e)
-        }
-    })?;
+    // (a bad received text failed above, as an InputError, when it was decoded)
+    let buf = buf.map_err(ModelError::new_err)?;
     Ok(pyo3::types::PyBytes::new(py, &buf))
 }
 

@@ -314,15 +314,12 @@ impl Packer {
         Ok(())
     }
 
-    /// A report as its compact JSON text (kept as it is: a template without numbers).
-    pub fn push_text(&mut self, text: &str) -> Result<(), String> {
-        if text.as_bytes().contains(&MARK) {
-            return Err("report JSON: control character U+0001 in the text".into());
-        }
+    /// A report as its compact JSON text (kept as it is: a template without numbers). The
+    /// text must be valid JSON (`pack_reports` decodes it first), so it holds no raw 0x01.
+    pub fn push_text(&mut self, text: &str) {
         self.scratch.clear();
         self.scratch.extend_from_slice(text.as_bytes());
         self.add_template();
-        Ok(())
     }
 
     /// Report `i` of a decoded chunk.
